@@ -5,10 +5,11 @@
    is planning (instance loading, parameter checks, keys), the claim, the
    record (JSON, atomic rename) and the progress bar. Target <= 5 ms per run,
    so the 5,760-run dorzan2012 study adds under 30 s.
-2. Speed-up: the wall time of the whole ``mwt run`` command, basic launcher
-   vs ``-m runner.shards=2 hydra/launcher=joblib`` (2 workers), on a smoke
-   study with real work per run (ACO when registered, else greedy or
-   Delaunay on larger instances). Target >= 1.8x.
+2. Speed-up: the wall time of the whole ``mwt run`` command on the committed
+   ``dorzan2012_smoke`` study (48 ACO runs with the paper's colony), basic
+   launcher vs ``-m runner.shards=2 hydra/launcher=local`` (mwt's joblib
+   launcher: 2 workers forked from the launching process), and for
+   comparison the hydra-joblib-launcher plugin (2 loky workers). Target >= 1.8x.
 """
 
 from __future__ import annotations
@@ -138,132 +139,102 @@ def overhead_rows(runs: int) -> list[dict]:
     ]
 
 
-def _works(solver: str) -> bool:
-    import mwt
-    from mwt.instances import make
-
-    try:
-        return mwt.solve(make("uniform", n=12, seed=0), solver).valid
-    except Exception:
-        return False
-
-
 def _smoke_study(quick: bool) -> tuple[str, list[str]]:
-    if _works("aco"):
-        # The smoke study's shape (32 runs) with runs long enough (paper-size colonies
-        # on n=40) that the fixed cost of starting worker processes is amortised.
-        cycles = 100 if quick else 1000
-        return f"dorzan2012_smoke (ACO), {cycles} cycles x 50 ants", [
+    """The committed dorzan2012_smoke study as it is (``--quick``: 100 cycles, not 1000)."""
+    if quick:
+        return "dorzan2012_smoke with 100 cycles (--quick)", [
             "+experiment=dorzan2012_smoke",
-            f"solver.cycles={cycles}",
-            "solver.ants=50",
+            "solver.cycles=100",
         ]
-    solver = "greedy" if _works("greedy") else "delaunay"
-    if solver == "greedy":
-        n, count = (5000, 8) if quick else (20000, 48)
-    else:
-        n, count = (20000, 8) if quick else (100000, 24)
-    seeds = "[" + ",".join(map(str, range(count))) + "]"
-    return f"{solver}, {count} uniform instances of n={n}", [
-        f"solver={solver}",
-        f"instance.n={n}",
-        f"instance.seed={seeds}",
-        "+instance.params.general_position=false",
-    ]
+    return "dorzan2012_smoke (48 ACO runs, C=1000, K=50)", ["+experiment=dorzan2012_smoke"]
 
 
-def _timed_cli(base: Path, args: list[str]) -> tuple[float, float]:
-    """Wall seconds of the command, and CPU seconds of it and all its processes."""
+def _steal_seconds() -> float:
+    """CPU time the hypervisor gave to other guests, all cores (``/proc/stat``)."""
+    try:
+        fields = Path("/proc/stat").read_text().split("\n", 1)[0].split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return 0.0
+
+
+def _timed_cli(base: Path, args: list[str]) -> dict[str, float]:
+    """Wall seconds of the command, CPU seconds of all its processes, and the share
+    of the machine's CPU time stolen by the hypervisor meanwhile."""
     import resource
 
     env = {**os.environ, "MWT_EXPERIMENTS": str(base)}
     cmd = [sys.executable, "-m", "mwt.runner.app", "runner.progress=false", *args]
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    s0 = _steal_seconds()
     t0 = time.perf_counter()
     out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
     elapsed = time.perf_counter() - t0
+    stolen = _steal_seconds() - s0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if out.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{out.stdout}\n{out.stderr}")
     cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-    return elapsed, cpu
+    return {"wall": elapsed, "cpu": cpu, "steal": stolen / (elapsed * (os.cpu_count() or 1))}
 
 
-def speedup_rows(quick: bool) -> list[dict]:
+#: The launchers compared: the basic one, mwt's local launcher (workers forked from
+#: the launching process) and the hydra-joblib-launcher plugin (loky: fresh workers).
+LAUNCHERS = {
+    "basic": [],
+    "local": ["-m", "runner.shards=2", "hydra/launcher=local"],
+    "joblib": ["-m", "runner.shards=2", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
+}
+
+#: Above this share of stolen CPU time a wall-clock comparison measures the host.
+QUIET = 0.05
+
+
+def speedup_rows(quick: bool, repeats: int) -> list[dict]:
+    """Each launcher ``repeats`` times, interleaved (so that a burst of load hits all
+    three alike); the speed-up is of the fastest times."""
     label, study = _smoke_study(quick)
-    load_before = os.getloadavg()[0]
+    got: dict[str, list[dict[str, float]]] = {k: [] for k in LAUNCHERS}
     with tempfile.TemporaryDirectory() as tmp:
-        base = Path(tmp)
-        t_basic, cpu_basic = _timed_cli(base, [*study, "name=basic"])
-        t_joblib, cpu_joblib = _timed_cli(
-            base,
-            [
-                *study,
-                "name=joblib",
-                "-m",
-                "runner.shards=2",
-                "hydra/launcher=joblib",
-                "hydra.launcher.n_jobs=2",
-            ],
-        )
-    speedup = t_basic / t_joblib
-    load = max(load_before, os.getloadavg()[0])
+        for rep in range(repeats):
+            for name, args in LAUNCHERS.items():
+                got[name].append(_timed_cli(Path(tmp), [*study, f"name={name}{rep}", *args]))
+    best = {k: min(v, key=lambda m: m["wall"]) for k, v in got.items()}
+    quiet = all(best[k]["steal"] < QUIET for k in ("basic", "local"))
+
+    def row(case: str, value: float, unit: str = "s", target: str = "", met: Any = "") -> dict:
+        return {"case": case, "value": value, "unit": unit, "target": target, "met": met}
+
+    def times(name: str) -> str:
+        each = ", ".join(f"{m['wall']:.1f} s ({m['steal']:.0%} stolen)" for m in got[name])
+        return f"best of {repeats}: {each}"
+
+    local = best["basic"]["wall"] / best["local"]["wall"]
+    plugin = best["basic"]["wall"] / best["joblib"]["wall"]
     return [
-        {
-            "case": "1-min load average around the measurement (2 free cores: < 1)",
-            "value": load,
-            "unit": "",
-            "target": "",
-            "met": "",
-        },
-        {
-            "case": f"basic launcher: {label}",
-            "value": t_basic,
-            "unit": "s",
-            "target": "",
-            "met": "",
-        },
-        {
-            "case": "joblib launcher, 2 workers",
-            "value": t_joblib,
-            "unit": "s",
-            "target": "",
-            "met": "",
-        },
-        {
-            "case": "joblib speed-up over basic",
-            "value": speedup,
-            "unit": "x",
-            "target": ">= 1.8",
-            "met": speedup >= 1.8,
-        },
-        {
-            "case": "CPU seconds, basic (all processes)",
-            "value": cpu_basic,
-            "unit": "s",
-            "target": "",
-            "met": "",
-        },
-        {
-            "case": "CPU seconds, joblib (all processes; the excess is the workers' start-up)",
-            "value": cpu_joblib,
-            "unit": "s",
-            "target": "",
-            "met": "",
-        },
-        {
-            "case": "speed-up on 2 free cores, from CPU time: cpu_basic / (cpu_joblib / 2)",
-            "value": 2 * cpu_basic / cpu_joblib,
-            "unit": "x",
-            "target": "",
-            "met": "",
-        },
+        row(f"basic launcher, {label}; {times('basic')}", best["basic"]["wall"]),
+        row(f"hydra/launcher=local, 2 forked workers; {times('local')}", best["local"]["wall"]),
+        row(
+            "speed-up of 2 workers over basic (hydra/launcher=local)",
+            local,
+            unit="x",
+            target=">= 1.8",
+            met=(local >= 1.8) if quiet else f"host busy (> {QUIET:.0%} stolen)",
+        ),
+        row(
+            f"hydra/launcher=joblib, the plugin's 2 loky workers; {times('joblib')}",
+            best["joblib"]["wall"],
+        ),
+        row("speed-up of 2 workers over basic (hydra/launcher=joblib, loky)", plugin, unit="x"),
+        row("CPU seconds, basic (all processes)", best["basic"]["cpu"]),
+        row("CPU seconds, hydra/launcher=local (all processes)", best["local"]["cpu"]),
+        row("CPU seconds, hydra/launcher=joblib (all processes)", best["joblib"]["cpu"]),
     ]
 
 
 def run(quick: bool) -> tuple[str, list[dict]]:
     rows = overhead_rows(100 if quick else 500)
-    rows += speedup_rows(quick)
+    rows += speedup_rows(quick, repeats=1 if quick else 2)
     return "Runner: orchestration overhead and joblib speed-up", rows
 
 

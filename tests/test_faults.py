@@ -4,10 +4,12 @@ and bad input that must fail before anything runs."""
 from __future__ import annotations
 
 import json
+import os
 import re
 import signal
 import subprocess
 import time
+from pathlib import Path
 
 import pytest
 from runner_helpers import cli, record_files, stable_records
@@ -75,9 +77,41 @@ def test_two_concurrent_studies_share_the_work(tmp_path):
     _assert_store_clean(tmp_path, "two", total)
 
 
+def test_sigkill_of_a_forked_worker_fails_the_launch_cleanly_then_resume(tmp_path):
+    total = 30
+    local = ["-m", "runner.shards=2", "hydra/launcher=local"]
+    proc = cli(tmp_path, [*BIG, "name=w", *local], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    children = f"/proc/{proc.pid}/task/{proc.pid}/children"
+    deadline = time.monotonic() + 240
+    while len(record_files(tmp_path, "w")) < total // 6:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "study made no progress"
+        time.sleep(0.005)
+    workers = Path(children).read_text().split()
+    assert len(workers) == 2, workers
+    os.kill(int(workers[0]), signal.SIGKILL)
+    out, err = proc.communicate(timeout=120)  # the launcher notices; it does not hang
+    assert proc.returncode == 1 and "a worker process died" in out + err, out + err
+    before = len(record_files(tmp_path, "w"))
+    assert before < total, "the study finished before its worker was killed; make it bigger"
+    again = cli(tmp_path, [*BIG, "name=w", *local])
+    assert again.returncode == 0, again.stdout + again.stderr
+    _assert_store_clean(tmp_path, "w", total)
+
+
 STUDY = ["solver=delaunay", "instance.n=[20,30]", "instance.seed=[0,1,2]", "weight=squared"]
 LAUNCHERS = {
-    "joblib": ["-m", "runner.shards=2", "hydra/launcher=local"],  # joblib, n_jobs = shards
+    # mwt's joblib launcher: workers forked from the launching process (n_jobs = shards)
+    "local": ["-m", "runner.shards=2", "hydra/launcher=local"],
+    # the same launcher on its loky path (what it does off Linux)
+    "local_loky": [
+        "-m",
+        "runner.shards=2",
+        "hydra/launcher=local",
+        "hydra.launcher.start_method=loky",
+    ],
+    # the hydra-joblib-launcher plugin itself (loky)
+    "joblib": ["-m", "runner.shards=2", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
     "submitit_local": [
         "-m",
         "runner.shards=2",
@@ -89,7 +123,7 @@ LAUNCHERS = {
 
 @pytest.mark.parametrize(
     "launcher",
-    ["joblib", pytest.param("submitit_local", marks=pytest.mark.slow)],
+    ["local", "local_loky", "joblib", pytest.param("submitit_local", marks=pytest.mark.slow)],
 )
 def test_launchers_give_identical_records(tmp_path, launcher):
     from runner_helpers import compose_study

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from typing import Literal
 
 import numpy as np
@@ -44,6 +45,43 @@ def test_shards_partition_the_plan(tmp_path):
             if i == 0 or runs[i - 1].instance.sha256 != r.instance.sha256
         ]
         assert len(blocks) == len(set(blocks))
+
+
+def test_a_shard_takes_over_the_runs_of_shards_that_never_started(tmp_path):
+    # Shard 0 of 3 alone (as when the other array tasks died or never got a node):
+    # it runs its own runs first, then the others' from the plan's end, each once.
+    study = [*SMALL, "instance.seed=[0,1,2,3,4]", "name=steal", "runner.shards=3"]
+    plan = build_plan(compose_study(tmp_path, study))
+    s = run_study(compose_study(tmp_path, [*study, "runner.shard=0"]))
+    own = len(plan.shard(0, 3))
+    assert (s.done, s.taken, s.planned) == (len(plan.runs), len(plan.runs) - own, own)
+    assert "from other shards" in s.text()
+    assert len(record_files(tmp_path, "steal")) == len(plan.runs)
+    # The other shards, started late, find their runs stored and run nothing.
+    for shard in (1, 2):
+        late = run_study(compose_study(tmp_path, [*study, f"runner.shard={shard}"]))
+        assert (late.done, late.skipped, late.taken) == (0, len(plan.shard(shard, 3)), 0)
+    # Without stealing a shard keeps to its own runs.
+    alone = run_study(compose_study(tmp_path, [*study, "name=keep", "runner.steal=false"]))
+    assert (alone.done, alone.taken) == (own, 0)
+
+
+def test_runs_stored_by_another_process_of_this_launch_are_not_rerun(tmp_path):
+    import time
+
+    from mwt.runner.study import _written_since
+
+    store = RunStore.for_experiment("w", tmp_path)
+    failed = store.path("ab" * 32, failed=True)
+    failed.parent.mkdir(parents=True)
+    failed.write_text("{}")
+    old = time.time() - 3600
+    os.utime(failed, (old, old))  # a failure of an earlier launch: retried
+    assert not _written_since(store, "ab" * 32, old + 1, force=False)
+    assert _written_since(store, "ab" * 32, old - 1, force=False)  # of this launch: kept
+    store.path("ab" * 32).write_text("{}")  # an ok record of this launch counts under --force
+    assert _written_since(store, "ab" * 32, time.time() - 60, force=True)
+    assert not _written_since(store, "cd" * 32, 0.0, force=True)
 
 
 def test_study_writes_one_valid_record_per_run_and_resumes(tmp_path):
@@ -149,7 +187,8 @@ def test_paper_experiments_compose_and_plan(tmp_path, name):
         assert len(plan.runs) == 16 * 12 * 30 == 5760
         assert {r.weight for r in plan.runs} == {"squared"}
     if name == "dorzan2012_smoke":
-        assert len(plan.runs) == 2 * 8 * 2
+        assert len(plan.runs) == 3 * 8 * 2
+        assert {r.params["cycles"] for r in plan.runs} == {1000}  # the paper's colony
     if name == "qin1997":
         example3 = [r for r in plan.runs if r.solver == "ga" and r.instance.n == 40]
         assert {r.params["popsize"] for r in example3} == {10, 20, 30, 40, 50, 60, 80}

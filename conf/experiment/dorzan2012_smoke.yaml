@@ -1,5 +1,7 @@
 # @package _global_
-# A one-minute version of dorzan2012: 2 instances x 8 settings x 2 seeds = 32 short runs.
+# dorzan2012 in miniature: the paper's colony (C=1000 cycles, K=50 ants, squared weight)
+# on 3 of its 16 instances, 8 of its 12 settings and 2 of its 30 seeds: 48 runs, about
+# 25 s on one core and 13 s with `-m hydra/launcher=local runner.shards=2`.
 defaults:
   - dorzan2012
 
@@ -7,11 +9,7 @@ name: dorzan2012_smoke
 repeats: 2
 
 instance:
-  ids: [LD40-1, LD40-2]
-
-solver:
-  cycles: 20
-  ants: 10
+  ids: [LD40-1, LD40-2, LD80-1]
 
 grid:
   beta: [1.0, 5.0]

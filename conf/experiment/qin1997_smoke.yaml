@@ -1,13 +1,11 @@
 # @package _global_
-# A short version of qin1997: fewer generations, 2 seeds, two values per sweep.
+# qin1997 in miniature: the paper's GA (2000 generations) on its three examples, with
+# 2 seeds instead of 20 and two values per sweep: 15 runs, about 4 s on one core.
 defaults:
   - qin1997
 
 name: qin1997_smoke
 repeats: 2
-
-solver:
-  generations: 30
 
 parts:
   popsize:

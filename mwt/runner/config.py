@@ -12,6 +12,7 @@ Ranges are checked afterwards by each parameter dataclass's ``check()``
 from __future__ import annotations
 
 import dataclasses
+import functools
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,6 +59,8 @@ class RunnerConf:
     #: this process runs the plan's runs i with i % shards == shard
     shard: int = 0
     shards: int = 1
+    #: when this shard's runs are done, take over the other shards' unstarted runs
+    steal: bool = True
     #: show a progress bar over the runs
     progress: bool = True
     #: fsync every record before the rename (power-loss safety; slower)
@@ -119,8 +122,14 @@ def _omegaconf_type(tp: Any) -> Any:
     return Any
 
 
+@functools.cache
 def solver_schema(name: str, params_type: type) -> type:
-    """A dataclass with ``name`` plus every field of ``params_type`` (same defaults)."""
+    """A dataclass with ``name`` plus every field of ``params_type`` (same defaults).
+
+    One class per solver and process (cached), a module attribute, so that
+    configs typed by it pickle by reference: the jobs of a forked joblib pool
+    send their config back to the launching process.
+    """
     try:
         hints = typing.get_type_hints(params_type)
     except (NameError, TypeError):  # unresolvable annotations: fields stay untyped (Any)
@@ -135,7 +144,10 @@ def solver_schema(name: str, params_type: type) -> type:
             default = field(default=None)
         fields.append((f.name, _omegaconf_type(hints.get(f.name, Any)), default))
     cls_name = "".join(p.capitalize() for p in name.split("_")) + "SolverConf"
-    return dataclasses.make_dataclass(cls_name, fields)
+    cls = dataclasses.make_dataclass(cls_name, fields)
+    cls.__module__ = __name__
+    globals()[cls_name] = cls
+    return cls
 
 
 def register_configs() -> None:
@@ -147,3 +159,17 @@ def register_configs() -> None:
     cs.store(name="study_schema", node=StudyConf)
     for name, spec in SOLVERS.items():
         cs.store(group="solver", name=f"{name}_schema", node=solver_schema(name, spec.params_type))
+
+
+def __getattr__(attr: str) -> type:
+    """The solver schemas (``AcoSolverConf``, ...) on first access, for unpickling
+    a config in a fresh process (loky, submitit) before anything registered them."""
+    if attr.endswith("SolverConf"):
+        from mwt.solvers.registry import SOLVERS, _load_builtin
+
+        _load_builtin()
+        for name, spec in SOLVERS.items():
+            solver_schema(name, spec.params_type)
+        if attr in globals():
+            return globals()[attr]
+    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,7 +18,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from mwt.runner.execute import execute
-from mwt.runner.plan import Plan, build_plan
+from mwt.runner.plan import Plan, Run, build_plan
 from mwt.store.files import RunStore, experiments_base
 
 log = logging.getLogger(__name__)
@@ -35,6 +36,7 @@ class Summary:
     skipped: int = 0
     busy: int = 0
     failed: int = 0
+    taken: int = 0  # runs of other shards done here (included in done)
     seconds: float = 0.0
     failures: list[str] = field(default_factory=list)
     dry_run: bool = False
@@ -51,10 +53,11 @@ class Summary:
                 f"{self.skipped} already stored, {self.planned - self.skipped} to run; "
                 f"store {self.store}/runs/"
             )
+        taken = f" ({self.taken} of the done runs from other shards)" if self.taken else ""
         lines = [
             f"experiment {self.experiment}: {self.total} runs{shard}: {self.done} done, "
             f"{self.skipped} skipped (already stored), {self.busy} left to another process, "
-            f"{self.failed} failed, in {self.seconds:.1f} s",
+            f"{self.failed} failed, in {self.seconds:.1f} s" + taken,
             f"records: {self.store}/runs/  (load: mwt.load_runs({self.experiment!r}"
             + (
                 ""
@@ -104,35 +107,85 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     store.runs_dir.mkdir(parents=True, exist_ok=True)
     store.remove_stale_temp()
     _save_study_config(cfg, store.root)
+    since = time.time()  # a record newer than this was written by this launch
     ok, failed = store.scan()
     skip = set() if rc.force else (ok if rc.retry_failed else ok | failed)
     bar = _progress(len(mine), bool(rc.progress), plan.experiment)
     try:
-        for run in mine:
-            if run.key in skip:
-                summary.skipped += 1
-                bar.update()
-                continue
-            with store.claim(run.key) as mine_now:
-                if not mine_now:
-                    summary.busy += 1
-                elif not rc.force and store.has(run.key):
-                    summary.skipped += 1
-                else:
-                    rec = execute(run, plan.experiment)
-                    store.write(rec, fsync=bool(rc.fsync))
-                    if rec["status"] == "ok":
-                        summary.done += 1
+        for run, taken in _schedule(plan, mine, int(rc.shard), int(rc.shards), bool(rc.steal)):
+            if taken and not store.locking:
+                break  # without flock, shards must not overlap
+            outcome = "skipped" if run.key in skip else None
+            if outcome is None:
+                with store.claim(run.key) as claimed:
+                    if not claimed or _written_since(store, run.key, since, bool(rc.force)):
+                        outcome = "busy"  # another process has it, or ran it meanwhile
+                    elif not rc.force and store.has(run.key):
+                        outcome = "skipped"
                     else:
-                        summary.failed += 1
-                        msg = f"{run.instance.id} {run.solver} seed={run.seed}: {rec['error']}"
-                        summary.failures.append(msg)
-                        log.warning("run %s failed: %s", run.key[:12], msg)
-            bar.update()
+                        _execute_and_store(run, plan.experiment, store, summary, bool(rc.fsync))
+                        outcome = "ran"
+            if not taken:
+                summary.skipped += outcome == "skipped"
+                summary.busy += outcome == "busy"
+                bar.update()
+            elif outcome == "ran":  # the bar counts this shard's runs and those it took over
+                summary.taken += 1
+                bar.total += 1
+                bar.update()
     finally:
         bar.close()
     summary.seconds = time.perf_counter() - t0
     return summary
+
+
+def _schedule(
+    plan: Plan, mine: list[Run], shard: int, shards: int, steal: bool
+) -> Iterator[tuple[Run, bool]]:
+    """This shard's runs, then (``steal``) the other shards' runs from the plan's end.
+
+    Taking over the runs that no process has started balances the shards when
+    run lengths differ, and lets the jobs that are still alive finish the runs
+    of a shard that died or never started (a SLURM array task). Shards meet in
+    the middle: each works forward through its own runs while the others take
+    from the back.
+    """
+    for run in mine:
+        yield run, False
+    if steal and shards > 1:
+        for i in range(len(plan.runs) - 1, -1, -1):
+            if i % shards != shard:
+                yield plan.runs[i], True
+
+
+def _written_since(store: RunStore, key: str, since: float, force: bool) -> bool:
+    """Did another process of this launch store ``key`` (ok, or failed) after ``since``?
+
+    Such a run is not rerun: not a failed one (``retry_failed`` is about
+    earlier launches) and not under ``--force``.
+    """
+    paths = [store.path(key, failed=True)] + ([store.path(key)] if force else [])
+    for p in paths:
+        try:
+            if p.stat().st_mtime >= since:
+                return True
+        except FileNotFoundError:
+            pass
+    return False
+
+
+def _execute_and_store(
+    run: Run, experiment: str, store: RunStore, summary: Summary, fsync: bool
+) -> None:
+    rec = execute(run, experiment)
+    store.write(rec, fsync=fsync)
+    if rec["status"] == "ok":
+        summary.done += 1
+    else:
+        summary.failed += 1
+        msg = f"{run.instance.id} {run.solver} seed={run.seed}: {rec['error']}"
+        summary.failures.append(msg)
+        log.warning("run %s failed: %s", run.key[:12], msg)
 
 
 def _save_study_config(cfg: DictConfig, root: Path) -> None:

@@ -108,6 +108,8 @@ class RunStore:
         self.root = Path(root)
         self.runs_dir = self.root / "runs"
         self._made: set[Path] = set()
+        #: False once :meth:`claim` found that this filesystem has no flock
+        self.locking = True
 
     def _mkdir(self, d: Path) -> None:
         if d not in self._made:
@@ -222,6 +224,7 @@ class RunStore:
                 # A filesystem without flock (some NFS/Lustre mounts): shards never
                 # overlap, so only concurrent unsharded studies can duplicate work,
                 # and even then each key is still one atomically written file.
+                self.locking = False
                 _warn_no_flock(self.runs_dir, e)
             try:
                 yield True

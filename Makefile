@@ -61,10 +61,10 @@ reproduce-qin1997: setup ## the GA paper's sweeps (resumable) + reports/qin1997/
 	$(BIN)/mwt run +experiment=qin1997 -m hydra/launcher=local runner.shards=$(JOBS)
 	$(BIN)/mwt report qin1997
 
-reproduce-smoke: setup ## both papers' smoke studies (under a minute each) + their reports
-	$(BIN)/mwt run +experiment=dorzan2012_smoke
+reproduce-smoke: setup ## both papers' smoke studies (paper-length runs, under a minute) + their reports
+	$(BIN)/mwt run +experiment=dorzan2012_smoke -m hydra/launcher=local runner.shards=$(JOBS)
 	$(BIN)/mwt report dorzan2012_smoke
-	$(BIN)/mwt run +experiment=qin1997_smoke
+	$(BIN)/mwt run +experiment=qin1997_smoke -m hydra/launcher=local runner.shards=$(JOBS)
 	$(BIN)/mwt report qin1997_smoke
 
 clean: ## remove build artefacts and the venv

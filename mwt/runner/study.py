@@ -72,7 +72,7 @@ class Summary:
         return "\n".join(lines)
 
 
-def _progress(total: int, enabled: bool, desc: str) -> Any:
+def _progress(total: int, enabled: bool, desc: str, position: int | None = None) -> Any:
     from tqdm import tqdm
 
     return tqdm(
@@ -83,6 +83,7 @@ def _progress(total: int, enabled: bool, desc: str) -> Any:
         file=sys.stderr,
         mininterval=0.5,
         dynamic_ncols=True,
+        position=position,  # the shards of a local launch share the terminal: a line each
     )
 
 
@@ -110,9 +111,11 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     since = time.time()  # a record newer than this was written by this launch
     ok, failed = store.scan()
     skip = set() if rc.force else (ok if rc.retry_failed else ok | failed)
-    bar = _progress(len(mine), bool(rc.progress), plan.experiment)
+    shard, shards = int(rc.shard), int(rc.shards)
+    desc = plan.experiment if shards == 1 else f"{plan.experiment} [shard {shard}/{shards}]"
+    bar = _progress(len(mine), bool(rc.progress), desc, position=shard if shards > 1 else None)
     try:
-        for run, taken in _schedule(plan, mine, int(rc.shard), int(rc.shards), bool(rc.steal)):
+        for run, taken in _schedule(plan, mine, shard, shards, bool(rc.steal)):
             if taken and not store.locking:
                 break  # without flock, shards must not overlap
             outcome = "skipped" if run.key in skip else None

@@ -47,16 +47,29 @@ def test_shards_partition_the_plan(tmp_path):
         assert len(blocks) == len(set(blocks))
 
 
-def test_a_shard_takes_over_the_runs_of_shards_that_never_started(tmp_path):
+def test_a_shard_takes_over_the_runs_of_shards_that_never_started(tmp_path, monkeypatch):
     # Shard 0 of 3 alone (as when the other array tasks died or never got a node):
     # it runs its own runs first, then the others' from the plan's end, each once.
     study = [*SMALL, "instance.seed=[0,1,2,3,4]", "name=steal", "runner.shards=3"]
     plan = build_plan(compose_study(tmp_path, study))
+    import mwt.runner.study as study_module
+
+    order: list[int] = []  # instance sizes in the order the runs execute
+    real_execute = study_module.execute
+
+    def observed(run, *args):
+        order.append(run.instance.n)
+        return real_execute(run, *args)
+
+    monkeypatch.setattr(study_module, "execute", observed)
     s = run_study(compose_study(tmp_path, [*study, "runner.shard=0"]))
     own = len(plan.shard(0, 3))
     assert (s.done, s.taken, s.planned) == (len(plan.runs), len(plan.runs) - own, own)
     assert "from other shards" in s.text()
     assert len(record_files(tmp_path, "steal")) == len(plan.runs)
+    # Own runs largest instance first; the others' runs taken over smallest first.
+    assert order[:own] == sorted(order[:own], reverse=True) and order[own:] == sorted(order[own:])
+    assert order[0] == 14 and order[own] == 10
     # The other shards, started late, find their runs stored and run nothing.
     for shard in (1, 2):
         late = run_study(compose_study(tmp_path, [*study, f"runner.shard={shard}"]))

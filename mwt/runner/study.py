@@ -115,7 +115,7 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     desc = plan.experiment if shards == 1 else f"{plan.experiment} [shard {shard}/{shards}]"
     bar = _progress(len(mine), bool(rc.progress), desc, position=shard if shards > 1 else None)
     try:
-        for run, taken in _schedule(plan, mine, shard, shards, bool(rc.steal)):
+        for run, taken in _schedule(plan, shard, shards, bool(rc.steal)):
             if taken and not store.locking:
                 break  # without flock, shards must not overlap
             outcome = "skipped" if run.key in skip else None
@@ -142,21 +142,24 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     return summary
 
 
-def _schedule(
-    plan: Plan, mine: list[Run], shard: int, shards: int, steal: bool
-) -> Iterator[tuple[Run, bool]]:
-    """This shard's runs, then (``steal``) the other shards' runs from the plan's end.
+def _schedule(plan: Plan, shard: int, shards: int, steal: bool) -> Iterator[tuple[Run, bool]]:
+    """This shard's runs, then (``steal``) the other shards' unstarted runs.
 
-    Taking over the runs that no process has started balances the shards when
-    run lengths differ, and lets the jobs that are still alive finish the runs
-    of a shard that died or never started (a SLURM array task). Shards meet in
-    the middle: each works forward through its own runs while the others take
-    from the back.
+    Every shard works through its runs largest instance first (stable, so the
+    runs of one instance stay adjacent and its cached precomputation is
+    reused), and takes over the others' runs from the far end of that order,
+    smallest first: the shards meet in the middle and the last runs of a
+    launch are short ones, the longest-processing-time-first rule. Taking
+    over balances shards whose runs differ in length, and lets the jobs that
+    are alive finish the runs of a shard that died or never started (a SLURM
+    array task).
     """
-    for run in mine:
-        yield run, False
+    order = sorted(range(len(plan.runs)), key=lambda i: -plan.runs[i].instance.n)
+    for i in order:
+        if i % shards == shard:
+            yield plan.runs[i], False
     if steal and shards > 1:
-        for i in range(len(plan.runs) - 1, -1, -1):
+        for i in reversed(order):
             if i % shards != shard:
                 yield plan.runs[i], True
 

@@ -195,10 +195,16 @@ def speedup_rows(quick: bool, repeats: int) -> list[dict]:
     three alike); the speed-up is of the fastest times."""
     label, study = _smoke_study(quick)
     got: dict[str, list[dict[str, float]]] = {k: [] for k in LAUNCHERS}
+    from mwt.store import load_runs
+
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(repeats):
             for name, args in LAUNCHERS.items():
-                got[name].append(_timed_cli(Path(tmp), [*study, f"name={name}{rep}", *args]))
+                m = _timed_cli(Path(tmp), [*study, f"name={name}{rep}", *args])
+                # The CPU seconds of the runs themselves: the same work every time, so
+                # their ratio is how fast the (shared, throttled) host was meanwhile.
+                m["work"] = float(load_runs(f"{name}{rep}", base=tmp)["cpu_seconds"].sum())
+                got[name].append(m)
     best = {k: min(v, key=lambda m: m["wall"]) for k, v in got.items()}
     quiet = all(best[k]["steal"] < QUIET for k in ("basic", "local"))
 
@@ -208,6 +214,15 @@ def speedup_rows(quick: bool, repeats: int) -> list[dict]:
     def times(name: str) -> str:
         each = ", ".join(f"{m['wall']:.1f} s ({m['steal']:.0%} stolen)" for m in got[name])
         return f"best of {repeats}: {each}"
+
+    def paired(name: str) -> float:
+        """Median over the repetitions of basic / launcher, each corrected for the
+        host's speed: (wall_basic / wall) x (work / work_basic)."""
+        ratios = [
+            (b["wall"] / m["wall"]) * (m["work"] / b["work"])
+            for b, m in zip(got["basic"], got[name], strict=True)
+        ]
+        return float(np.median(ratios))
 
     local = best["basic"]["wall"] / best["local"]["wall"]
     plugin = best["basic"]["wall"] / best["joblib"]["wall"]
@@ -226,6 +241,18 @@ def speedup_rows(quick: bool, repeats: int) -> list[dict]:
             best["joblib"]["wall"],
         ),
         row("speed-up of 2 workers over basic (hydra/launcher=joblib, loky)", plugin, unit="x"),
+        row(
+            "the same, hydra/launcher=local, median over repetitions, corrected for the "
+            "host's speed by the runs' own CPU seconds",
+            paired("local"),
+            unit="x",
+        ),
+        row("the same, hydra/launcher=joblib", paired("joblib"), unit="x"),
+        row(
+            "CPU seconds of the runs themselves, basic, per repetition",
+            got["basic"][0]["work"],
+            unit="s (" + ", ".join(f"{m['work']:.1f}" for m in got["basic"]) + ")",
+        ),
         row("CPU seconds, basic (all processes)", best["basic"]["cpu"]),
         row("CPU seconds, hydra/launcher=local (all processes)", best["local"]["cpu"]),
         row("CPU seconds, hydra/launcher=joblib (all processes)", best["joblib"]["cpu"]),
@@ -234,7 +261,7 @@ def speedup_rows(quick: bool, repeats: int) -> list[dict]:
 
 def run(quick: bool) -> tuple[str, list[dict]]:
     rows = overhead_rows(100 if quick else 500)
-    rows += speedup_rows(quick, repeats=1 if quick else 2)
+    rows += speedup_rows(quick, repeats=1 if quick else 3)
     return "Runner: orchestration overhead and joblib speed-up", rows
 
 

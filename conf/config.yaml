@@ -21,6 +21,7 @@ runner:
   retry_failed: true
   shard: 0
   shards: 1
+  steal: true         # a shard done with its runs takes over others' unstarted ones
   progress: true
   fsync: false
   dry_run: false

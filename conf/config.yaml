@@ -4,7 +4,7 @@ defaults:
   - study_schema
   - instance: uniform
   - solver: greedy
-  - override hydra/sweeper: mwt  # checks each distinct job config once (not per shard)
+  - override hydra/sweeper: mwt  # plans every distinct job of a -m sweep before any runs
   - _self_
 
 name: default          # the study: records in <base>/<name>/runs/

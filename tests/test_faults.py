@@ -178,6 +178,19 @@ def test_failed_jobs_of_a_multirun_fail_the_command(tmp_path, monkeypatch, capsy
     assert record_files(tmp_path, "bad") == []
 
 
+@pytest.mark.parametrize("launcher", ["basic", "local"])
+def test_a_bad_value_in_a_multirun_sweep_fails_before_any_job_runs(tmp_path, launcher):
+    # The sweeper plans every distinct job first: the valid rho=0.5 job does not run either.
+    sweep = ["solver=aco", "solver.cycles=2", "solver.ants=2", "instance.n=12", "name=sweep"]
+    extra = ["hydra/launcher=local"] if launcher == "local" else []
+    out = cli(tmp_path, [*sweep, "-m", "solver.rho=0.5,1.5", "runner.shards=2", *extra])
+    assert out.returncode == 1, out.stdout + out.stderr
+    assert "rho must be in (0, 1], got 1.5" in out.stdout + out.stderr
+    assert "nothing was run" in out.stdout + out.stderr
+    assert record_files(tmp_path, "sweep") == []
+    assert not (tmp_path / "sweep" / "hydra" / "multirun" / "0").exists()  # no job started
+
+
 def test_bad_input_exit_status_of_the_real_command(tmp_path):
     out = cli(tmp_path, ["name=bad", "solver=delaunay", "instance.n=[10,2]"])
     assert out.returncode == 1

@@ -2,6 +2,6 @@
 
 * ``hydra/launcher=local``: joblib worker processes forked from the launching
   process (:mod:`.local_launcher`).
-* ``hydra/sweeper=mwt``: Hydra's basic sweeper that checks each distinct job
-  config once, not once per shard (:mod:`.shard_sweeper`).
+* ``hydra/sweeper=mwt``: Hydra's basic sweeper that plans each distinct job
+  before launching any, once rather than once per shard (:mod:`.shard_sweeper`).
 """

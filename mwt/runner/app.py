@@ -36,12 +36,21 @@ class StudyError(CompactHydraException):
     """Printed by Hydra as one message (no traceback); exit status 1."""
 
 
+#: The errors of an invalid study (raised before any run starts).
+INVALID = (PlanError, InstanceConfigError, StoreError)
+
+
+def invalid(e: Exception) -> StudyError:
+    """The message for an invalid study (also raised by the sweeper before launching)."""
+    return StudyError(f"mwt run: {e}\nnothing was run.")
+
+
 def task(cfg: DictConfig) -> dict[str, int]:
     """The Hydra task: one study (or one shard of it) per job."""
     try:
         summary = run_study(cfg)
-    except (PlanError, InstanceConfigError, StoreError) as e:
-        raise StudyError(f"mwt run: {e}\nnothing was run.") from None
+    except INVALID as e:
+        raise invalid(e) from None
     print(summary.text(), flush=True)
     if not summary.ok:
         raise StudyError(f"mwt run: {summary.failed} run(s) failed (recorded with their error)")

@@ -87,6 +87,18 @@ def _progress(total: int, enabled: bool, desc: str, position: int | None = None)
     )
 
 
+def check_study(cfg: DictConfig) -> Plan:
+    """Plan the study ``cfg`` without running it: every check that precedes a run.
+
+    Raises:
+        PlanError, InstanceConfigError: the study is invalid.
+    """
+    plan = build_plan(cfg)
+    plan.shard(int(cfg.runner.shard), int(cfg.runner.shards))
+    RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
+    return plan
+
+
 def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     """Execute the study ``cfg`` (this process's shard of it) and return its summary.
 

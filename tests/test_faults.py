@@ -101,7 +101,7 @@ def test_sigkill_of_a_forked_worker_fails_the_launch_cleanly_then_resume(tmp_pat
 
 STUDY = ["solver=delaunay", "instance.n=[20,30]", "instance.seed=[0,1,2]", "weight=squared"]
 LAUNCHERS = {
-    # mwt's joblib launcher: workers forked from the launching process (n_jobs = shards)
+    # mwt's launcher: workers forked from the launching process (one per shard and core)
     "local": ["-m", "runner.shards=2", "hydra/launcher=local"],
     # the same launcher on its loky path (what it does off Linux)
     "local_loky": [

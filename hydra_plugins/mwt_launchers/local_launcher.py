@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import os
 import sys
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -48,13 +49,15 @@ class WorkerDied(CompactHydraException):
 
 
 class LocalLauncher(Launcher):
-    def __init__(self, n_jobs: int = 2, start_method: str = "auto") -> None:
+    def __init__(self, n_jobs: int | None = None, start_method: str = "auto") -> None:
         if start_method not in START_METHODS:
             raise ValueError(
                 f"hydra.launcher.start_method={start_method!r}: use one of {START_METHODS}"
             )
-        if n_jobs < 1:
-            raise ValueError(f"hydra.launcher.n_jobs={n_jobs}: need at least 1 worker")
+        if n_jobs is not None and n_jobs < 1:
+            raise ValueError(
+                f"hydra.launcher.n_jobs={n_jobs}: need at least 1 worker (null: one per core)"
+            )
         self.n_jobs = n_jobs
         self.start_method = start_method
         self.config: DictConfig | None = None
@@ -68,6 +71,16 @@ class LocalLauncher(Launcher):
         self.task_function = task_function
         self.hydra_context = hydra_context
 
+    def workers(self, jobs: int) -> int:
+        """``n_jobs``, or one worker per job but no more than the cores (``n_jobs: null``).
+
+        More shards than cores buy nothing (the shards balance themselves), so
+        ``runner.shards=64`` on a laptop runs 64 jobs on its cores, in turn.
+        """
+        if self.n_jobs is not None:
+            return min(self.n_jobs, jobs)
+        return max(1, min(jobs, os.cpu_count() or 1))
+
     def forks(self) -> bool:
         """Whether the workers are forked (else loky starts fresh interpreters)."""
         if self.start_method == "auto":
@@ -77,10 +90,11 @@ class LocalLauncher(Launcher):
     def launch(
         self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int
     ) -> Sequence[JobReturn]:
+        workers = self.workers(len(job_overrides))
         if not self.forks():
             from hydra_plugins.hydra_joblib_launcher import _core
 
-            self.joblib = {"n_jobs": self.n_jobs}  # what the joblib plugin reads
+            self.joblib = {"n_jobs": workers}  # what the joblib plugin reads
             return _core.launch(self, job_overrides=job_overrides, initial_job_idx=initial_job_idx)
         global _ACTIVE
         assert self.config is not None
@@ -89,7 +103,7 @@ class LocalLauncher(Launcher):
         sweep_dir = Path(str(self.config.hydra.sweep.dir))
         sweep_dir.mkdir(parents=True, exist_ok=True)
         log.info(
-            f"Launching {len(job_overrides)} jobs in {self.n_jobs} forked worker process(es), "
+            f"Launching {len(job_overrides)} jobs in {workers} forked worker process(es), "
             f"sweep output dir: {sweep_dir}"
         )
         for i, overrides in enumerate(job_overrides):
@@ -97,7 +111,6 @@ class LocalLauncher(Launcher):
         _ACTIVE = self
         try:
             fork = multiprocessing.get_context("fork")
-            workers = min(self.n_jobs, len(job_overrides))
             with ProcessPoolExecutor(workers, mp_context=fork) as pool:
                 futures = [
                     pool.submit(_run_job, initial_job_idx + i, list(overrides))

@@ -77,9 +77,8 @@ class LocalLauncher(Launcher):
         More shards than cores buy nothing (the shards balance themselves), so
         ``runner.shards=64`` on a laptop runs 64 jobs on its cores, in turn.
         """
-        if self.n_jobs is not None:
-            return min(self.n_jobs, jobs)
-        return max(1, min(jobs, os.cpu_count() or 1))
+        limit = self.n_jobs if self.n_jobs is not None else _usable_cores()
+        return max(1, min(jobs, limit))
 
     def forks(self) -> bool:
         """Whether the workers are forked (else loky starts fresh interpreters)."""
@@ -126,6 +125,13 @@ class LocalLauncher(Launcher):
         finally:
             _ACTIVE = None
         return list(runs)
+
+
+def _usable_cores() -> int:
+    """The cores this process may run on (its affinity mask: a SLURM or cgroup limit)."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
 
 
 def _run_job(idx: int, overrides: list[str]) -> Any:

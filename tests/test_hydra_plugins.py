@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 
 import pytest
+
 from hydra_plugins.mwt_launchers.local_launcher import LocalLauncher
 from hydra_plugins.mwt_launchers.shard_sweeper import distinct_jobs
 

@@ -6,7 +6,7 @@
 //! triangulation) rely on. The grid only narrows the search; every decision
 //! is made by the exact predicates.
 
-use crate::points::Point;
+use crate::points::{BBox, Point};
 
 /// Geometry of a `gx x gy` grid of square cells of side `cell`.
 #[derive(Debug, Clone)]
@@ -26,15 +26,9 @@ impl Grid {
     /// A grid with about `target_cells` cells over the bounding box of `pts`
     /// (which must be non-empty and not all equal).
     pub fn new(pts: &[Point], target_cells: usize) -> Grid {
-        let (mut minx, mut miny, mut maxx, mut maxy) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for p in pts {
-            minx = minx.min(p.x);
-            miny = miny.min(p.y);
-            maxx = maxx.max(p.x);
-            maxy = maxy.max(p.y);
-        }
-        let w = (maxx - minx).max(f64::MIN_POSITIVE);
-        let h = (maxy - miny).max(f64::MIN_POSITIVE);
+        let bb = BBox::of(pts);
+        let (minx, miny, maxx, maxy) = (bb.x0, bb.y0, bb.x1, bb.y1);
+        let (w, h) = bb.extent();
         let target = target_cells.max(1) as f64;
         // Square cells; a degenerate (very flat) box gets one row.
         let mut cell = (w * h / target).sqrt();

@@ -1,7 +1,7 @@
 //! A uniform point grid (about one point per cell) with box and k-nearest
 //! queries, for the RNG's lune test and the ACO's `local` candidate set.
 
-use crate::points::Point;
+use crate::points::{BBox, Point};
 
 /// A uniform grid of point indices for range queries.
 pub struct PointGrid {
@@ -16,18 +16,10 @@ pub struct PointGrid {
 
 impl PointGrid {
     pub fn new(pts: &[Point]) -> Self {
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for p in pts {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
-        }
+        let bb = BBox::of(pts);
+        let (x0, y0) = (bb.x0, bb.y0);
         let n = pts.len();
-        let (w, h) = (
-            (x1 - x0).max(f64::MIN_POSITIVE),
-            (y1 - y0).max(f64::MIN_POSITIVE),
-        );
+        let (w, h) = bb.extent();
         // About one point per cell; at most ~4n cells even for thin boxes.
         let mut cell = (w * h / n as f64).sqrt();
         if !cell.is_finite() || cell <= 0.0 {

@@ -2,7 +2,7 @@
 //! range queries on near-uniform inputs: the diamond test, the empty-triangle
 //! test and segment crossing queries of the exact solver.
 
-use crate::points::Point;
+use crate::points::{BBox, Point};
 
 /// Points bucketed into `nx * ny` rectangular cells covering their bounding box.
 #[derive(Debug, Clone)]
@@ -24,15 +24,9 @@ impl PointGrid {
     /// A grid with about `per_cell` points per cell on uniform input.
     pub fn new(pts: &[Point], per_cell: f64) -> Self {
         let n = pts.len().max(1);
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for p in pts {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
-        }
-        let w = (x1 - x0).max(f64::MIN_POSITIVE);
-        let h = (y1 - y0).max(f64::MIN_POSITIVE);
+        let bb = BBox::of(pts);
+        let (x0, y0, x1, y1) = (bb.x0, bb.y0, bb.x1, bb.y1);
+        let (w, h) = bb.extent();
         let cells = (n as f64 / per_cell).max(1.0);
         let cap = 4 * n;
         let nx = ((cells * w / h).sqrt().round() as usize).clamp(1, cap);

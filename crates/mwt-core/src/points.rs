@@ -28,6 +28,41 @@ impl Point {
     }
 }
 
+/// The bounding box of a point set: `x0 <= x <= x1`, `y0 <= y <= y1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BBox {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+}
+
+impl BBox {
+    /// The box of `pts` (an empty slice gives an inverted box).
+    pub fn of(pts: &[Point]) -> Self {
+        let mut b = BBox {
+            x0: f64::MAX,
+            y0: f64::MAX,
+            x1: f64::MIN,
+            y1: f64::MIN,
+        };
+        for p in pts {
+            b.x0 = b.x0.min(p.x);
+            b.y0 = b.y0.min(p.y);
+            b.x1 = b.x1.max(p.x);
+            b.y1 = b.y1.max(p.y);
+        }
+        b
+    }
+    /// Width and height, at least the smallest positive f64 (so that they divide).
+    pub fn extent(&self) -> (f64, f64) {
+        (
+            (self.x1 - self.x0).max(f64::MIN_POSITIVE),
+            (self.y1 - self.y0).max(f64::MIN_POSITIVE),
+        )
+    }
+}
+
 /// An undirected edge between point indices, normalised so that `0 < 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Edge(pub u32, pub u32);

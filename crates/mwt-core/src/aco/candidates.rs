@@ -21,7 +21,7 @@ use crate::delaunay::delaunay;
 use crate::error::MwtResult;
 use crate::hull::triangulation_edge_count;
 use crate::neighbour_grid::PointGrid;
-use crate::points::{Edge, Point, PointSet};
+use crate::points::{BBox, Edge, Point, PointSet};
 use crate::predicates::{point_in_segment_interior, segments_conflict};
 use crate::rng_graph::relative_neighbourhood_graph;
 use std::collections::HashMap;
@@ -223,17 +223,10 @@ impl CandidateGraph {
         exact: bool,
     ) -> Self {
         let pts = ps.points();
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for p in pts {
-            x0 = x0.min(p.x);
-            y0 = y0.min(p.y);
-            x1 = x1.max(p.x);
-            y1 = y1.max(p.y);
-        }
-        let (sx, sy) = (
-            65535.0 / (x1 - x0).max(f64::MIN_POSITIVE),
-            65535.0 / (y1 - y0).max(f64::MIN_POSITIVE),
-        );
+        let bb = BBox::of(pts);
+        let (x0, y0) = (bb.x0, bb.y0);
+        let (w, h) = bb.extent();
+        let (sx, sy) = (65535.0 / w, 65535.0 / h);
         let key = |e: &Edge| {
             let (p, q) = (pts[e.a()], pts[e.b()]);
             let gx = ((0.5 * (p.x + q.x) - x0) * sx).clamp(0.0, 65535.0) as u32;

@@ -125,7 +125,8 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     skip = set() if rc.force else (ok if rc.retry_failed else ok | failed)
     shard, shards = int(rc.shard), int(rc.shards)
     desc = plan.experiment if shards == 1 else f"{plan.experiment} [shard {shard}/{shards}]"
-    bar = _progress(len(mine), bool(rc.progress), desc, position=shard if shards > 1 else None)
+    line = shard if shards > 1 and sys.stderr.isatty() else None  # not in a SLURM log
+    bar = _progress(len(mine), bool(rc.progress), desc, position=line)
     try:
         for run, taken in _schedule(plan, shard, shards, bool(rc.steal)):
             if taken and not store.locking:

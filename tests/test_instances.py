@@ -26,7 +26,13 @@ from mwt.instances import (
     regenerate,
     uniform,
 )
-from mwt.instances.collection import LD_COUNT, LD_SIZES, instances_dir, ld_seed
+from mwt.instances.collection import (
+    LD_COUNT,
+    LD_SIZES,
+    MANIFEST_COLUMNS,
+    instances_dir,
+    ld_seed,
+)
 
 
 def exact_collinear_triples(pts: np.ndarray) -> list[tuple[int, int, int]]:
@@ -222,16 +228,8 @@ def test_levcopoulos_49_is_closest_to_the_papers_greedy_weight():
 
 def test_manifest_lists_the_collections():
     df = list_instances()
-    assert list(df.columns[:8]) == [
-        "id",
-        "collection",
-        "n",
-        "generator",
-        "seed",
-        "params",
-        "file",
-        "sha256",
-    ]
+    header = (instances_dir() / "manifest.csv").read_text().split("\n", 1)[0]
+    assert tuple(header.split(",")) == MANIFEST_COLUMNS  # the committed file's layout
     ld = df[df["collection"] == "LD"]
     assert len(ld) == len(LD_SIZES) * LD_COUNT
     assert set(ld["n"]) == set(LD_SIZES)

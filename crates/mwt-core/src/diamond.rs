@@ -23,7 +23,7 @@
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
-use crate::hull::convex_hull;
+use crate::hull::hull_edges;
 use crate::point_grid::PointGrid;
 use crate::points::{Edge, Point, PointSet};
 use crate::predicates::point_in_segment_interior;
@@ -207,10 +207,7 @@ pub fn diamond_candidates_with_angle(ps: &PointSet, theta: f64) -> Vec<Edge> {
             }
         }
     }
-    let h = convex_hull(ps);
-    for i in 0..h.len() {
-        out.push(Edge::new(h[i] as u32, h[(i + 1) % h.len()] as u32));
-    }
+    out.extend(hull_edges(ps));
     out.sort_unstable();
     out.dedup();
     out
@@ -549,10 +546,7 @@ mod tests {
                 }
             }
         }
-        let h = convex_hull(ps);
-        for i in 0..h.len() {
-            out.push(Edge::new(h[i] as u32, h[(i + 1) % h.len()] as u32));
-        }
+        out.extend(hull_edges(ps));
         out.sort_unstable();
         out.dedup();
         out
@@ -623,9 +617,7 @@ mod tests {
     fn contains_hull_and_delaunay_is_not_required() {
         let ps = uniform(200, 11);
         let c = diamond_candidates(&ps);
-        let h = convex_hull(&ps);
-        for i in 0..h.len() {
-            let e = Edge::new(h[i] as u32, h[(i + 1) % h.len()] as u32);
+        for e in hull_edges(&ps) {
             assert!(c.binary_search(&e).is_ok());
         }
         // Far fewer than all pairs on uniform points.

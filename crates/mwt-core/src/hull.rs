@@ -2,7 +2,7 @@
 //! collinear points on the hull boundary: they are hull vertices of every
 //! triangulation, and they count in h for the edge count 3n - 3 - h.
 
-use crate::points::{Point, PointSet};
+use crate::points::{Edge, Point, PointSet};
 use crate::predicates::orient;
 use std::cmp::Ordering;
 
@@ -57,6 +57,15 @@ pub fn hull_of(pts: &[Point]) -> Vec<usize> {
     upper.pop();
     lower.extend(upper);
     lower
+}
+
+/// The hull's boundary edges (between consecutive boundary points), in
+/// boundary order: part of every triangulation.
+pub fn hull_edges(ps: &PointSet) -> Vec<Edge> {
+    let h = convex_hull(ps);
+    (0..h.len())
+        .map(|i| Edge::new(h[i] as u32, h[(i + 1) % h.len()] as u32))
+        .collect()
 }
 
 /// Number of points on the hull boundary (h in 3n - 3 - h).

@@ -13,6 +13,7 @@ pub mod general_position;
 pub mod grid;
 pub mod hull;
 pub mod hull_filter;
+pub mod incidence;
 pub mod neighbour_grid;
 pub mod point_grid;
 pub mod points;

@@ -16,6 +16,7 @@
 
 use crate::error::{MwtError, MwtResult};
 use crate::hull::convex_hull;
+use crate::incidence::Incidence;
 use crate::points::{Edge, Point, PointSet};
 use crate::predicates::orient;
 use std::cmp::Ordering;
@@ -117,7 +118,6 @@ impl Mesh {
             )));
         }
         // Directed adjacency in CSR form, each vertex's neighbours sorted by angle.
-        let mut deg = vec![0usize; n + 1];
         for (k, e) in edges.iter().enumerate() {
             if e.b() >= n {
                 return Err(MwtError::EdgeOutOfRange {
@@ -130,21 +130,10 @@ impl Mesh {
             if e.0 == e.1 {
                 return Err(MwtError::DegenerateEdge { k, a: e.a() });
             }
-            deg[e.a() + 1] += 1;
-            deg[e.b() + 1] += 1;
         }
-        for v in 0..n {
-            deg[v + 1] += deg[v];
-        }
-        let start = deg;
-        let mut fill = start.clone();
-        let mut nbr = vec![0u32; 2 * edges.len()];
-        for e in edges {
-            nbr[fill[e.a()]] = e.1;
-            fill[e.a()] += 1;
-            nbr[fill[e.b()]] = e.0;
-            fill[e.b()] += 1;
-        }
+        let inc = Incidence::new(n, edges);
+        let start: Vec<usize> = inc.start.iter().map(|&s| s as usize).collect();
+        let mut nbr: Vec<u32> = inc.adj.iter().map(|&(v, _)| v).collect();
         for v in 0..n {
             let s = &mut nbr[start[v]..start[v + 1]];
             if s.is_empty() {

@@ -63,6 +63,7 @@
 
 use crate::grid::Grid;
 use crate::hull_filter::hull_of_filtered;
+use crate::incidence::Incidence;
 use crate::points::{Edge, Point, PointSet};
 use crate::predicates::SegmentRelation;
 use crate::predicates::{orient, orient_value, point_in_segment_interior, segment_relation};
@@ -453,25 +454,9 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
     }
 
     // 2. Adjacency in compressed rows, each row sorted by exact angle.
-    let mut off = vec![0usize; n + 1];
-    for e in &uniq {
-        off[e.a() + 1] += 1;
-        off[e.b() + 1] += 1;
-    }
-    for v in 0..n {
-        off[v + 1] += off[v];
-    }
     // slot -> (neighbour, edge id)
-    let mut adj: Vec<(u32, u32)> = vec![(0, 0); 2 * m];
-    {
-        let mut fill = off.clone();
-        for (k, e) in uniq.iter().enumerate() {
-            adj[fill[e.a()]] = (e.1, k as u32);
-            fill[e.a()] += 1;
-            adj[fill[e.b()]] = (e.0, k as u32);
-            fill[e.b()] += 1;
-        }
-    }
+    let Incidence { start, mut adj } = Incidence::new(n, &uniq);
+    let off: Vec<usize> = start.into_iter().map(|s| s as usize).collect();
     let mut row_buf: Vec<(f64, Point, u32, u32)> = Vec::new();
     for v in 0..n {
         let o = pts[v];

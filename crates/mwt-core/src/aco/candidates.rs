@@ -20,6 +20,7 @@ use crate::crossing::CrossingTable;
 use crate::delaunay::delaunay;
 use crate::error::MwtResult;
 use crate::hull::triangulation_edge_count;
+use crate::incidence::Incidence;
 use crate::neighbour_grid::PointGrid;
 use crate::points::{BBox, Edge, Point, PointSet};
 use crate::predicates::{point_in_segment_interior, segments_conflict};
@@ -273,22 +274,9 @@ impl CandidateGraph {
         exact: bool,
     ) -> Self {
         let n = ps.len();
-        let mut deg = vec![0u32; n + 1];
-        for e in &edges {
-            deg[e.a() + 1] += 1;
-            deg[e.b() + 1] += 1;
-        }
-        for i in 0..n {
-            deg[i + 1] += deg[i];
-        }
-        let mut fill = deg.clone();
-        let mut incident = vec![(0u32, 0u32); 2 * edges.len()];
-        for (c, e) in edges.iter().enumerate() {
-            incident[fill[e.a()] as usize] = (c as u32, e.1);
-            fill[e.a()] += 1;
-            incident[fill[e.b()] as usize] = (c as u32, e.0);
-            fill[e.b()] += 1;
-        }
+        // (candidate, neighbour) per point: the incidence with its pairs swapped
+        let Incidence { start: deg, adj } = Incidence::new(n, &edges);
+        let incident: Vec<(u32, u32)> = adj.into_iter().map(|(v, c)| (c, v)).collect();
         let lookup = edges
             .iter()
             .enumerate()

@@ -10,6 +10,7 @@
 //! A face is *simple* if it has one boundary walk and no isolated point; it
 //! may still be weakly simple (a vertex visited twice, a dangling edge).
 
+use crate::incidence::Incidence;
 use crate::points::{Edge, Point};
 use crate::predicates::orient;
 use std::cmp::Ordering;
@@ -144,20 +145,14 @@ pub fn skeleton_faces(
             e.b()
         }
     };
-    let mut out_start = vec![0usize; n + 1];
-    for e in certain {
-        out_start[e.a() + 1] += 1;
-        out_start[e.b() + 1] += 1;
-    }
-    for i in 0..n {
-        out_start[i + 1] += out_start[i];
-    }
-    let mut fill = out_start[..n].to_vec();
+    let inc = Incidence::new(n, certain);
+    let out_start: Vec<usize> = inc.start.iter().map(|&s| s as usize).collect();
     let mut out = vec![0usize; 2 * certain.len()];
-    for h in 0..2 * certain.len() {
-        let t = tail(h);
-        out[fill[t]] = h;
-        fill[t] += 1;
+    for v in 0..n {
+        for slot in inc.range(v) {
+            let id = inc.adj[slot].1 as usize;
+            out[slot] = 2 * id + usize::from(certain[id].a() != v); // the half-edge leaving v
+        }
     }
     // Position of each half-edge in its tail's ccw list.
     let mut pos = vec![0usize; 2 * certain.len()];

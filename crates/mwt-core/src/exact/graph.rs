@@ -1,6 +1,7 @@
 //! The candidate graph: edges by id, adjacency in compressed-row form sorted
 //! by neighbour index (edge-id lookup by binary search).
 
+use crate::incidence::Incidence;
 use crate::points::Edge;
 
 #[derive(Debug, Clone)]
@@ -14,29 +15,15 @@ pub struct CandidateGraph {
 impl CandidateGraph {
     /// `edges` must be sorted and without duplicates.
     pub fn new(n: usize, edges: Vec<Edge>) -> Self {
-        let mut deg = vec![0u32; n + 1];
-        for e in &edges {
-            deg[e.a() + 1] += 1;
-            deg[e.b() + 1] += 1;
-        }
-        for i in 0..n {
-            deg[i + 1] += deg[i];
-        }
-        let mut fill: Vec<u32> = deg[..n].to_vec();
-        let mut adj = vec![(0u32, 0u32); 2 * edges.len()];
-        for (id, e) in edges.iter().enumerate() {
-            adj[fill[e.a()] as usize] = (e.1, id as u32);
-            fill[e.a()] += 1;
-            adj[fill[e.b()] as usize] = (e.0, id as u32);
-            fill[e.b()] += 1;
-        }
-        for i in 0..n {
-            adj[deg[i] as usize..deg[i + 1] as usize].sort_unstable();
+        let mut inc = Incidence::new(n, &edges);
+        for v in 0..n {
+            let r = inc.range(v);
+            inc.adj[r].sort_unstable();
         }
         CandidateGraph {
             edges,
-            start: deg,
-            adj,
+            start: inc.start,
+            adj: inc.adj,
         }
     }
     #[inline]

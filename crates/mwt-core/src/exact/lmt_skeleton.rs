@@ -142,25 +142,10 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid) -> Vec<bool> {
     let m = edges.len();
     let nc = grid.nx * grid.ny;
-    let cells_of = |e: &Edge| {
-        let (p, q) = (pts[e.a()], pts[e.b()]);
-        (
-            grid.ix(p.x.min(q.x)),
-            grid.ix(p.x.max(q.x)),
-            grid.iy(p.y.min(q.y)),
-            grid.iy(p.y.max(q.y)),
-        )
-    };
     let mut start = vec![0u32; nc + 1];
     for (id, e) in edges.iter().enumerate() {
-        if !alive[id] {
-            continue;
-        }
-        let (x0, x1, y0, y1) = cells_of(e);
-        for iy in y0..=y1 {
-            for ix in x0..=x1 {
-                start[iy * grid.nx + ix + 1] += 1;
-            }
+        if alive[id] {
+            for_each_cell_under(pts, grid, e, |c| start[c + 1] += 1);
         }
     }
     for c in 0..nc {
@@ -169,16 +154,11 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid
     let mut fill: Vec<u32> = start[..nc].to_vec();
     let mut items = vec![0u32; start[nc] as usize];
     for (id, e) in edges.iter().enumerate() {
-        if !alive[id] {
-            continue;
-        }
-        let (x0, x1, y0, y1) = cells_of(e);
-        for iy in y0..=y1 {
-            for ix in x0..=x1 {
-                let c = iy * grid.nx + ix;
+        if alive[id] {
+            for_each_cell_under(pts, grid, e, |c| {
                 items[fill[c] as usize] = id as u32;
                 fill[c] += 1;
-            }
+            });
         }
     }
     let mut crossed = vec![false; m];
@@ -187,36 +167,45 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid
         if !alive[id] {
             continue;
         }
-        let (x0, x1, y0, y1) = cells_of(e);
-        for iy in y0..=y1 {
-            for ix in x0..=x1 {
-                let c = iy * grid.nx + ix;
-                for &f in &items[start[c] as usize..start[c + 1] as usize] {
-                    let fu = f as usize;
-                    if fu <= id || stamp[fu] == id as u32 {
-                        continue;
-                    }
-                    stamp[fu] = id as u32;
-                    if crossed[id] && crossed[fu] {
-                        continue;
-                    }
-                    let o = edges[fu];
-                    let rel = segment_relation(
-                        (e.a(), pts[e.a()]),
-                        (e.b(), pts[e.b()]),
-                        (o.a(), pts[o.a()]),
-                        (o.b(), pts[o.b()]),
-                    );
-                    if matches!(
-                        rel,
-                        SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                    ) {
-                        crossed[id] = true;
-                        crossed[fu] = true;
-                    }
+        for_each_cell_under(pts, grid, e, |c| {
+            for &f in &items[start[c] as usize..start[c + 1] as usize] {
+                let fu = f as usize;
+                if fu <= id || stamp[fu] == id as u32 {
+                    continue;
+                }
+                stamp[fu] = id as u32;
+                if crossed[id] && crossed[fu] {
+                    continue;
+                }
+                let o = edges[fu];
+                let rel = segment_relation(
+                    (e.a(), pts[e.a()]),
+                    (e.b(), pts[e.b()]),
+                    (o.a(), pts[o.a()]),
+                    (o.b(), pts[o.b()]),
+                );
+                if matches!(
+                    rel,
+                    SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                ) {
+                    crossed[id] = true;
+                    crossed[fu] = true;
                 }
             }
-        }
+        });
     }
     (0..m).map(|e| alive[e] && !crossed[e]).collect()
+}
+
+/// Calls `f` with every grid cell under the bounding box of segment `e`.
+#[inline]
+fn for_each_cell_under(pts: &[Point], grid: &PointGrid, e: &Edge, mut f: impl FnMut(usize)) {
+    let (p, q) = (pts[e.a()], pts[e.b()]);
+    let (x0, x1) = (grid.ix(p.x.min(q.x)), grid.ix(p.x.max(q.x)));
+    let (y0, y1) = (grid.iy(p.y.min(q.y)), grid.iy(p.y.max(q.y)));
+    for iy in y0..=y1 {
+        for ix in x0..=x1 {
+            f(iy * grid.nx + ix);
+        }
+    }
 }

@@ -148,6 +148,8 @@ def test_progress_callback(pts40: np.ndarray) -> None:
         mwt.solve(pts40, "ga", seed=0, popsize=10, generations=10**9, progress=boom)
     r = mwt.solve(pts40, "ga", seed=0, popsize=10, generations=5, progress=True)
     assert r.valid
+    with pytest.raises(ValueError, match="progress must be None, a bool or a callable"):
+        mwt.solve(pts40, "ga", seed=0, popsize=10, generations=5, progress="yes")
 
 
 def test_levcopoulos_far_better_than_greedy() -> None:

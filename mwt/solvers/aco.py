@@ -11,13 +11,13 @@ from __future__ import annotations
 import hashlib
 import math
 from collections import OrderedDict
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
+from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
 CANDIDATES = ("all", "local", "diamond")
@@ -158,28 +158,6 @@ def aco_instance(points: np.ndarray, candidates: str = "all") -> _core.AcoInstan
     return inst
 
 
-def _progress_callback(progress: Any) -> tuple[Callable[..., Any] | None, Any]:
-    """A callable for the core, and a bar to close (for ``progress=True``)."""
-    if progress is None or progress is False:
-        return None, None
-    if progress is True:
-        from tqdm import tqdm
-
-        bar = tqdm(total=0, unit="cycle", desc="aco")
-
-        def update(done: int, total: int, best: float) -> bool:
-            bar.total = total
-            bar.n = done
-            bar.set_postfix(best=f"{best:.6g}", refresh=False)
-            bar.refresh()
-            return True
-
-        return update, bar
-    if callable(progress):
-        return progress, None
-    raise ValueError(f"progress must be None, a bool or a callable, got {progress!r}")
-
-
 def _run(
     pts: np.ndarray, weight: str, seed: int | None, p: AcoParams, progress: Any
 ) -> dict[str, Any]:
@@ -187,7 +165,7 @@ def _run(
     if not 0 <= seed < 2**64:
         raise ValueError(f"seed must be an integer in [0, 2**64), got {seed}")
     inst = aco_instance(pts, p.candidates)
-    callback, bar = _progress_callback(progress)
+    callback, bar = progress_callback(progress, desc="aco", unit="cycle")
     try:
         out = inst.run(
             weight,

@@ -8,13 +8,13 @@ See ``docs/ga.md`` for the interpretation of the paper.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
+from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
 INITS = ("random_insertion", "delaunay_flips", "greedy_noise")
@@ -124,30 +124,11 @@ class GaParams:
         return self.C if self.C2 is None else self.C2
 
 
-def _progress_callback(progress: Any) -> tuple[Callable[[int, int, float], None] | None, Any]:
-    """``True`` -> a tqdm bar; a callable is used as is; else no progress."""
-    if progress is True:
-        from tqdm import tqdm
-
-        bar = tqdm(desc="ga", unit="gen")
-
-        def update(done: int, total: int, best: float) -> None:
-            bar.total = total
-            bar.n = done
-            bar.set_postfix(best=f"{best:.6g}", refresh=False)
-            bar.refresh()
-
-        return update, bar
-    if callable(progress):
-        return progress, None
-    return None, None
-
-
 def run_ga(
     pts: np.ndarray, weight: str, seed: int | None, p: GaParams, progress: Any = None
 ) -> dict[str, Any]:
     """The solver core registered as ``"ga"``."""
-    callback, bar = _progress_callback(progress)
+    callback, bar = progress_callback(progress, desc="ga", unit="gen")
     try:
         out = _core.ga_solve(
             pts,

@@ -97,17 +97,10 @@ pub fn is_locally_minimal(m: &Mesh, pts: &[Point], w: Weight) -> bool {
 mod tests {
     use super::*;
     use crate::delaunay::delaunay;
+    use crate::test_support::uniform;
     use crate::weight::total_weight;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
-
-    fn random_points(n: usize, seed: u64) -> PointSet {
-        let mut rng = Pcg64::seed_from_u64(seed);
-        let pts = (0..n)
-            .map(|_| Point::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        PointSet::new(pts).unwrap()
-    }
 
     /// Scramble a Delaunay triangulation with random legal flips.
     fn scrambled(ps: &PointSet, seed: u64, flips: usize) -> Mesh {
@@ -131,7 +124,7 @@ mod tests {
             (2, Weight::Squared),
             (3, Weight::Euclidean),
         ] {
-            let ps = random_points(80, seed);
+            let ps = uniform(80, seed);
             let m = scrambled(&ps, seed, 2000);
             let start = m.edges();
             let w0 = total_weight(ps.points(), &start, w);
@@ -152,7 +145,7 @@ mod tests {
 
     #[test]
     fn callback_tracks_weight() {
-        let ps = random_points(50, 9);
+        let ps = uniform(50, 9);
         let mut m = scrambled(&ps, 4, 500);
         let w = Weight::Euclidean;
         let w0 = total_weight(ps.points(), &m.edges(), w);

@@ -571,31 +571,14 @@ impl Mesh {
 mod tests {
     use super::*;
     use crate::delaunay::delaunay;
+    use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
-
-    pub(crate) fn random_points(n: usize, seed: u64) -> PointSet {
-        let mut rng = Pcg64::seed_from_u64(seed);
-        let pts = (0..n)
-            .map(|_| Point::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        PointSet::new(pts).unwrap()
-    }
-
-    fn grid(k: usize) -> PointSet {
-        let mut pts = Vec::new();
-        for i in 0..k {
-            for j in 0..k {
-                pts.push(Point::new(i as f64, j as f64));
-            }
-        }
-        PointSet::new(pts).unwrap()
-    }
 
     #[test]
     fn from_delaunay_round_trips() {
         for seed in 0..20 {
-            let ps = random_points(5 + seed as usize * 7, seed);
+            let ps = uniform(5 + seed as usize * 7, seed);
             let es = delaunay(&ps).unwrap();
             let m = Mesh::from_edges(&ps, &es).unwrap();
             m.sanity_check(&ps).unwrap();
@@ -609,7 +592,7 @@ mod tests {
 
     #[test]
     fn grid_with_collinear_points() {
-        let ps = grid(5);
+        let ps = lattice(5);
         let es = delaunay(&ps).unwrap();
         let m = Mesh::from_edges(&ps, &es).unwrap();
         m.sanity_check(&ps).unwrap();
@@ -681,7 +664,7 @@ mod tests {
 
     #[test]
     fn random_flips_keep_validity() {
-        let ps = random_points(60, 7);
+        let ps = uniform(60, 7);
         let es = delaunay(&ps).unwrap();
         let mut m = Mesh::from_edges(&ps, &es).unwrap();
         let mut rng = Pcg64::seed_from_u64(1);

@@ -15,6 +15,14 @@ pub fn uniform(n: usize, seed: u64) -> PointSet {
     .unwrap()
 }
 
+/// The `k x k` integer lattice (many collinear and cocircular points).
+pub fn lattice(k: usize) -> PointSet {
+    let pts = (0..k)
+        .flat_map(|i| (0..k).map(move |j| Point::new(i as f64, j as f64)))
+        .collect();
+    PointSet::new(pts).unwrap()
+}
+
 /// A point set from coordinate pairs.
 pub fn points(xy: &[(f64, f64)]) -> PointSet {
     PointSet::new(xy.iter().map(|&(x, y)| Point::new(x, y)).collect()).unwrap()

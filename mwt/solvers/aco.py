@@ -165,8 +165,7 @@ def _run(
     if not 0 <= seed < 2**64:
         raise ValueError(f"seed must be an integer in [0, 2**64), got {seed}")
     inst = aco_instance(pts, p.candidates)
-    callback, bar = progress_callback(progress, desc="aco", unit="cycle")
-    try:
+    with progress_callback(progress, desc="aco", unit="cycle") as callback:
         out = inst.run(
             weight,
             seed,
@@ -189,9 +188,6 @@ def _run(
             progress_every=int(p.progress_every),
             progress=callback,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     return {
         "edges": out["edges"],
         "trace": {

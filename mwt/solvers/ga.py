@@ -128,8 +128,7 @@ def run_ga(
     pts: np.ndarray, weight: str, seed: int | None, p: GaParams, progress: Any = None
 ) -> dict[str, Any]:
     """The solver core registered as ``"ga"``."""
-    callback, bar = progress_callback(progress, desc="ga", unit="gen")
-    try:
+    with progress_callback(progress, desc="ga", unit="gen") as callback:
         out = _core.ga_solve(
             pts,
             weight,
@@ -151,9 +150,6 @@ def run_ga(
             target_weight=p.target_weight,
             progress=callback,
         )
-    finally:
-        if bar is not None:
-            bar.close()
     return {
         "edges": out["edges"],
         "trace": out["trace"],

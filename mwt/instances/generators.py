@@ -26,6 +26,7 @@ import numpy as np
 
 from mwt import _core
 from mwt.instances.base import Instance
+from mwt.instances.kinds import kind
 
 GENERAL_POSITION_AUTO_LIMIT = 10_000
 """Largest n for which the collinear filter is on by default."""
@@ -35,6 +36,7 @@ _MAX_ROUNDS = 200
 Sampler = Callable[[np.random.Generator, int], np.ndarray]
 
 
+@kind("random", "uniform in [lo, hi)^2 (the ACO paper's LD recipe)")
 def uniform(
     n: int,
     seed: int,
@@ -46,16 +48,17 @@ def uniform(
     id: str | None = None,
 ) -> Instance:
     """``n`` points uniform in ``[lo, hi)^2`` (the ACO paper's LD instances use [0, 1000]^2)."""
-    _check_n_seed(n, seed)
-    lo, hi = _check_interval(lo, hi)
+    check_n_seed(n, seed)
+    lo, hi = check_interval(lo, hi)
 
     def sample(rng: np.random.Generator, size: int) -> np.ndarray:
         return rng.uniform(lo, hi, size=(size, 2))
 
     params = {"lo": lo, "hi": hi, "decimals": decimals}
-    return _generate("uniform", n, seed, params, sample, decimals, general_position, id)
+    return generate_filtered("uniform", n, seed, params, sample, decimals, general_position, id)
 
 
+@kind("random", "both coordinates N(mean, sd^2), not clipped")
 def normal(
     n: int,
     seed: int,
@@ -67,17 +70,18 @@ def normal(
     id: str | None = None,
 ) -> Instance:
     """``n`` points with both coordinates independent N(mean, sd^2) (not clipped)."""
-    _check_n_seed(n, seed)
-    mean = _check_finite("mean", mean)
-    sd = _check_positive("sd", sd)
+    check_n_seed(n, seed)
+    mean = check_finite("mean", mean)
+    sd = check_positive("sd", sd)
 
     def sample(rng: np.random.Generator, size: int) -> np.ndarray:
         return rng.normal(mean, sd, size=(size, 2))
 
     params = {"mean": mean, "sd": sd, "decimals": decimals}
-    return _generate("normal", n, seed, params, sample, decimals, general_position, id)
+    return generate_filtered("normal", n, seed, params, sample, decimals, general_position, id)
 
 
+@kind("random", "k Gaussian clusters of one scale sd round uniform centres")
 def clustered(
     n: int,
     seed: int,
@@ -92,11 +96,11 @@ def clustered(
 ) -> Instance:
     """``k`` cluster centres uniform in ``[lo, hi)^2`` (drawn first); each point
     picks a centre uniformly and adds N(0, sd^2) noise per coordinate (not clipped)."""
-    _check_n_seed(n, seed)
+    check_n_seed(n, seed)
     if isinstance(k, bool) or not isinstance(k, int | np.integer) or not 1 <= k <= n:
         raise ValueError(f"parameter 'k' must be an integer in [1, n={n}], got {k!r}")
-    lo, hi = _check_interval(lo, hi)
-    sd = _check_positive("sd", sd)
+    lo, hi = check_interval(lo, hi)
+    sd = check_positive("sd", sd)
     centres: list[np.ndarray] = []
 
     def sample(rng: np.random.Generator, size: int) -> np.ndarray:
@@ -106,10 +110,10 @@ def clustered(
         return centres[0][labels] + rng.normal(0.0, sd, size=(size, 2))
 
     params = {"k": int(k), "lo": lo, "hi": hi, "sd": sd, "decimals": decimals}
-    return _generate("clustered", n, seed, params, sample, decimals, general_position, id)
+    return generate_filtered("clustered", n, seed, params, sample, decimals, general_position, id)
 
 
-def _generate(
+def generate_filtered(
     kind: str,
     n: int,
     seed: int,
@@ -154,14 +158,14 @@ def _generate(
     return Instance(id or f"{kind}-n{n}-s{seed}", pool, metadata)
 
 
-def _check_n_seed(n: Any, seed: Any) -> None:
+def check_n_seed(n: Any, seed: Any) -> None:
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 3:
         raise ValueError(f"parameter 'n' must be an integer >= 3, got {n!r}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"parameter 'seed' must be an integer >= 0, got {seed!r}")
 
 
-def _check_finite(name: str, value: Any) -> float:
+def check_finite(name: str, value: Any) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -173,15 +177,41 @@ def _check_finite(name: str, value: Any) -> float:
     return v
 
 
-def _check_positive(name: str, value: Any) -> float:
-    v = _check_finite(name, value)
+def check_positive(name: str, value: Any) -> float:
+    v = check_finite(name, value)
     if v <= 0:
         raise ValueError(f"parameter {name!r} must be > 0, got {value!r}")
     return v
 
 
-def _check_interval(lo: Any, hi: Any) -> tuple[float, float]:
-    lo_f, hi_f = _check_finite("lo", lo), _check_finite("hi", hi)
+def check_interval(lo: Any, hi: Any) -> tuple[float, float]:
+    lo_f, hi_f = check_finite("lo", lo), check_finite("hi", hi)
     if not lo_f < hi_f:
         raise ValueError(f"parameters 'lo' < 'hi' required, got lo={lo!r}, hi={hi!r}")
     return lo_f, hi_f
+
+
+def check_int(name: str, value: Any, low: int, high: int | None = None) -> int:
+    """``value`` as an int in ``[low, high]`` (``high=None``: no upper bound)."""
+    ok = not isinstance(value, bool) and isinstance(value, int | np.integer)
+    if not ok or value < low or (high is not None and value > high):
+        allowed = f"[{low}, {high}]" if high is not None else f">= {low}"
+        raise ValueError(f"parameter {name!r} must be an integer {allowed}, got {value!r}")
+    return int(value)
+
+
+def check_range(name: str, value: Any, low: float, high: float, *, open_low: bool = False) -> float:
+    """``value`` as a float in ``[low, high]`` (``(low, high]`` with ``open_low``)."""
+    v = check_finite(name, value)
+    if v < low or v > high or (open_low and v == low):
+        left = "(" if open_low else "["
+        raise ValueError(f"parameter {name!r} must be in {left}{low:g}, {high:g}], got {value!r}")
+    return v
+
+
+def in_general_position(points: np.ndarray) -> bool:
+    """No duplicate and no three exactly collinear points (the core's exact test)."""
+    try:
+        return _core.first_collinear_triple(points) is None
+    except ValueError:  # duplicates
+        return False

@@ -31,24 +31,52 @@ import math
 import numpy as np
 
 from mwt.instances.base import Instance
+from mwt.instances.generators import check_int, check_range, check_n_seed, in_general_position
+from mwt.instances.kinds import kind
+
+_MAX_ATTEMPTS = 100
 
 
-def levcopoulos(n: int) -> Instance:
+@kind("greedy-bad", "Levcopoulos (1987): greedy joins every crowd vertex to P_l, Omega(sqrt n)")
+def levcopoulos(
+    n: int,
+    seed: int | None = None,
+    jitter: float = 0.0,
+    pulling: int | None = None,
+    *,
+    id: str | None = None,
+) -> Instance:
     """The perturbed Levcopoulos set with ``n >= 5`` points.
 
     Point order: pulling vertices i = 1..s (index 0 is the sink P_s, index
     s - 1 is P_l), then P_b, then the crowd from x = 3 to x = 4 (the last is
     P_u). ``metadata["roles"]`` lists the indices of each role.
+
+    Variants (defaults give the GA paper's set, ids ``LEVn``):
+
+    - ``pulling``: the number s of pulling vertices (default ``floor(sqrt n)``,
+      the paper's; 2 <= s <= n - 3).
+    - ``jitter``: every point moves by an independent uniform offset in
+      ``[-jitter, jitter]^2`` times the crowd spacing ``1 / (c - 1)``
+      (``0 <= jitter <= 1``; needs a ``seed``). A draw with three collinear points
+      is redrawn.
     """
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 5:
         raise ValueError(f"parameter 'n' must be an integer >= 5, got {n!r}")
     n = int(n)
-    s = math.isqrt(n)
+    s = math.isqrt(n) if pulling is None else check_int("pulling", pulling, 2, n - 3)
+    jitter = check_range("jitter", jitter, 0.0, 1.0)
+    if jitter > 0 and seed is None:
+        raise ValueError("parameter 'jitter' > 0 needs a 'seed'")
+    if seed is not None:
+        check_n_seed(n, seed)
     c = n - s - 1
-    pulling = _pulling_vertices(s)
+    pulling_pts = _pulling_vertices(s)
     blocking = np.array([[1.0, 1.0]])
     crowd = _crowd_vertices(c)
-    pts = np.concatenate([pulling, blocking, crowd])
+    pts = np.concatenate([pulling_pts, blocking, crowd])
+    if jitter > 0:
+        pts = _jittered(pts, jitter / (c - 1), int(seed))  # type: ignore[arg-type]
     roles = {
         "sink": 0,
         "blocking": s,
@@ -57,8 +85,26 @@ def levcopoulos(n: int) -> Instance:
         "pulling": list(range(s)),
         "crowd": list(range(s + 1, n)),
     }
-    metadata = {"generator": "levcopoulos", "n": n, "seed": None, "params": {}, "roles": roles}
-    return Instance(f"LEV{n}", pts, metadata)
+    default_id = f"LEV{n}" + (f"-p{s}" if pulling is not None else "")
+    if jitter > 0:
+        default_id += f"-j{jitter:g}-s{seed}"
+    metadata = {
+        "generator": "levcopoulos",
+        "n": n,
+        "seed": seed,
+        "params": {"jitter": jitter, "pulling": pulling},
+        "roles": roles,
+    }
+    return Instance(id or default_id, pts, metadata)
+
+
+def _jittered(pts: np.ndarray, scale: float, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    for _ in range(_MAX_ATTEMPTS):
+        moved = pts + rng.uniform(-scale, scale, size=pts.shape)
+        if in_general_position(moved):
+            return moved
+    raise ValueError(f"levcopoulos: no jitter draw in general position in {_MAX_ATTEMPTS} tries")
 
 
 def _pulling_vertices(s: int) -> np.ndarray:

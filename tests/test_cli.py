@@ -227,7 +227,7 @@ def test_generate_errors_leave_no_file(tmp_path, mwt_main):
         (["uniform", "--n", "2", "--seed", "1"], "'n' must be an integer >= 3"),
         (["uniform", "--n", "10"], "needs parameter.*seed"),
         (["uniform", "--n", "10", "--seed", "1", "--param", "sigma=2"], "unknown parameter.*sigma"),
-        (["levcopoulos", "--n", "30", "--seed", "1"], "unknown parameter.*seed"),
+        (["levcopoulos", "--n", "30", "--param", "jitter=0.1"], "'jitter' > 0 needs a 'seed'"),
     ]
     for args, pattern in cases:
         code, _, err = mwt_main("instances", "generate", *args, "--out", "o.txt", cwd=tmp_path)

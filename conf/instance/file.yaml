@@ -1,6 +1,7 @@
 # Point files (x y text/CSV, TSPLIB .tsp, JSON): `instance=file instance.path=[a.tsp,b.txt]`.
+defaults:
+  - file_schema
+
 kind: file
-n: null
-seed: null
 path: ???
 dedupe: false

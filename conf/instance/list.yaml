@@ -1,5 +1,6 @@
 # The union of several instance configs: items is a list of {kind: ..., ...}.
+defaults:
+  - list_schema
+
 kind: list
-n: null
-seed: null
 items: []

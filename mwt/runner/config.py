@@ -2,6 +2,11 @@
 
 The root schema :class:`StudyConf` types every top-level field, so a wrong
 name or type fails when Hydra composes the config, before any run starts.
+The instance schemas come from the instance-kind registry (``mwt.instances.kinds``):
+each generator's parameters become ``instance/<kind>_schema`` (``kind``, ``n``,
+``seed`` and a typed ``params``), and the sources ``collection``, ``file`` and
+``list`` have their own (:class:`CollectionConf`, ...). Planning checks every
+instance config, also those inside ``parts`` and ``items``, against its kind's schema.
 The solver schemas are generated from the solver registry: each solver's
 parameter dataclass becomes ``solver/<name>_schema``, the base of
 ``conf/solver/<name>.yaml``. A new solver therefore needs only its yaml file.
@@ -13,39 +18,115 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import inspect
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
 
 #: The config tree shipped with the package's source checkout.
 CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 
-#: Instance source kinds understood by :mod:`mwt.runner.instances`.
-INSTANCE_KINDS = ("uniform", "normal", "clustered", "levcopoulos", "file", "collection", "list")
+# --- instance configs: one schema per kind -------------------------------------------
 
 
 @dataclass
-class InstanceConf:
-    """Where a study's instances come from (``conf/instance/<kind>.yaml``).
+class CollectionConf:
+    """``instance=collection``: instances of a committed collection (``instances/``).
 
-    ``n`` and ``seed`` may be an int or a list (one instance per combination)
-    for the generators; for ``collection`` they filter by size. ``params``
-    holds extra generator arguments (``lo``, ``hi``, ``sigma``, ...).
-    ``kind: list`` takes the union of ``items``, each an instance config.
+    ``n`` filters by size (an int or a list); ``ids`` keeps instance numbers or full
+    ids. Duplicate points are handled as the collection's manifest documents.
     """
 
-    kind: str = "uniform"
-    n: Any = None
-    seed: Any = None
-    params: dict[str, Any] = field(default_factory=dict)
+    kind: str = "collection"
     name: str = "LD"
+    n: Any = None
     ids: Optional[list[str]] = None  # noqa: UP045 (OmegaConf needs Optional)
+
+
+@dataclass
+class FileConf:
+    """``instance=file``: point files (text, CSV, TSPLIB ``.tsp``, JSON); ``path`` may be
+    a list. ``dedupe`` drops repeated points (keeping the first) instead of failing."""
+
+    kind: str = "file"
     path: Any = None
     dedupe: bool = False
+
+
+@dataclass
+class ListConf:
+    """``instance=list``: the union of ``items``, each an instance config of any kind
+    (``kind`` defaults to ``uniform``)."""
+
+    kind: str = "list"
     items: list[Any] = field(default_factory=list)
+
+
+#: The instance sources that are not generators, with their schemas.
+SOURCE_SCHEMAS: dict[str, type] = {"collection": CollectionConf, "file": FileConf, "list": ListConf}
+
+
+def instance_kinds() -> tuple[str, ...]:
+    """Every kind an instance config may name: the registered generators, then the sources."""
+    from mwt.instances.kinds import KIND_SPECS
+
+    return (*KIND_SPECS, *SOURCE_SCHEMAS)
+
+
+def _camel(name: str) -> str:
+    return "".join(p.capitalize() for p in name.split("_"))
+
+
+@functools.cache
+def generator_schema(kind: str) -> type:
+    """The schema of ``instance=<kind>`` for a registered generator: ``kind``, ``n`` and
+    ``seed`` (an int or a list each) and ``params``, a dataclass of the generator's own
+    parameters (types and defaults from its signature).
+
+    One class per kind and process (cached), a module attribute, so configs typed by it
+    pickle by reference (see :func:`solver_schema`).
+    """
+    from mwt.instances.kinds import get_kind
+
+    spec = get_kind(kind)
+    try:
+        hints = typing.get_type_hints(spec.generate)
+    except (NameError, TypeError):  # unresolvable annotations: fields stay untyped (Any)
+        hints = {}
+    param_fields: list[tuple[str, Any, Any]] = []
+    for p in spec.params:
+        default = MISSING if p.default is inspect.Parameter.empty else p.default
+        param_fields.append((p.name, _omegaconf_type(hints.get(p.name, Any)), field(default=default)))
+    params_cls = _module_dataclass(f"{_camel(kind)}InstanceParams", param_fields)
+    conf_fields: list[tuple[str, Any, Any]] = [
+        ("kind", str, field(default=kind)),
+        ("n", Any, field(default=None)),
+        ("seed", Any, field(default=None)),
+        ("params", params_cls, field(default_factory=params_cls)),
+    ]
+    return _module_dataclass(f"{_camel(kind)}InstanceConf", conf_fields)
+
+
+def instance_schema(kind: str) -> type:
+    """The schema of ``instance=<kind>``; ValueError naming the kinds for an unknown one."""
+    if kind in SOURCE_SCHEMAS:
+        return SOURCE_SCHEMAS[kind]
+    from mwt.instances.kinds import KIND_SPECS
+
+    if kind not in KIND_SPECS:
+        raise ValueError(f"unknown kind {kind!r}; choose one of {', '.join(instance_kinds())}")
+    return generator_schema(kind)
+
+
+def _module_dataclass(cls_name: str, fields: list[tuple[str, Any, Any]]) -> type:
+    cls = dataclasses.make_dataclass(cls_name, fields)
+    cls.__module__ = __name__
+    globals()[cls_name] = cls
+    return cls
 
 
 @dataclass
@@ -73,7 +154,7 @@ class RunnerConf:
 class PartConf:
     """One part of a study; fields left at None inherit the top-level value."""
 
-    instance: Optional[InstanceConf] = None  # noqa: UP045
+    instance: Any = None  # an instance config of any kind (checked when planning)
     solver: dict[str, Any] = field(default_factory=dict)
     grid: Optional[dict[str, list[Any]]] = None  # noqa: UP045
     repeats: Optional[int] = None  # noqa: UP045
@@ -97,7 +178,8 @@ class StudyConf:
     repeats: int = 1
     seed0: int = 0
     seeds: Optional[list[int]] = None  # noqa: UP045
-    instance: InstanceConf = field(default_factory=InstanceConf)
+    #: typed by the chosen ``conf/instance/<kind>.yaml``'s schema (instance/<kind>_schema)
+    instance: Any = None
     solver: Any = None
     grid: dict[str, list[Any]] = field(default_factory=dict)
     parts: dict[str, PartConf] = field(default_factory=dict)
@@ -151,7 +233,7 @@ def solver_schema(name: str, params_type: type) -> type:
 
 
 def register_configs() -> None:
-    """Register the root schema and one schema per registered solver."""
+    """Register the root schema, one schema per registered solver and one per instance kind."""
     from mwt.solvers.registry import SOLVERS, _load_builtin
 
     _load_builtin()
@@ -159,11 +241,19 @@ def register_configs() -> None:
     cs.store(name="study_schema", node=StudyConf)
     for name, spec in SOLVERS.items():
         cs.store(group="solver", name=f"{name}_schema", node=solver_schema(name, spec.params_type))
+    for kind in instance_kinds():
+        cs.store(group="instance", name=f"{kind}_schema", node=instance_schema(kind))
 
 
 def __getattr__(attr: str) -> type:
     """The solver schemas (``AcoSolverConf``, ...) on first access, for unpickling
     a config in a fresh process (loky, submitit) before anything registered them."""
+    if attr.endswith(("InstanceConf", "InstanceParams")):
+        for kind in instance_kinds():
+            if kind not in SOURCE_SCHEMAS:
+                generator_schema(kind)
+        if attr in globals():
+            return globals()[attr]
     if attr.endswith("SolverConf"):
         from mwt.solvers.registry import SOLVERS, _load_builtin
 

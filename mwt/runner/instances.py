@@ -1,20 +1,24 @@
 """Turn an instance config (``conf/instance/``) into the study's instances.
 
-Every instance is loaded or generated while the study is planned, before
-any run starts, so an unknown id or a missing or malformed file fails the
-whole study with a message naming it, and leaves no record behind.
+Every instance config, at the top level, in ``parts`` or among a list's ``items``,
+is checked against its kind's schema (:func:`mwt.runner.config.instance_schema`:
+a registered generator's, or a source's) and resolved here. Every instance is
+loaded or generated while the study is planned, before any run starts, so an
+unknown kind, parameter or id, or a missing or malformed file, fails the whole
+study with a message naming it, and leaves no record behind.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from mwt.instances.base import Instance
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
-GENERATORS = ("uniform", "normal", "clustered", "levcopoulos")
+from mwt.instances.base import Instance
 
 
 class InstanceConfigError(ValueError):
@@ -42,50 +46,82 @@ def _ints(value: Any, what: str, *, minimum: int) -> list[int]:
     return out
 
 
-def resolve_instances(conf: Mapping[str, Any], where: str = "instance") -> list[Instance]:
-    """The instances named by ``conf`` (a plain dict of :class:`InstanceConf` fields)."""
+def checked_instance_conf(conf: Mapping[str, Any], where: str = "instance") -> dict[str, Any]:
+    """``conf`` merged onto its kind's schema (defaults filled in, names and types
+    checked), as a plain dict; InstanceConfigError naming the field otherwise."""
+    from mwt.runner.config import instance_kinds, instance_schema
+
     kind = conf.get("kind")
-    if kind == "list":
-        out: list[Instance] = []
-        for i, item in enumerate(conf.get("items") or []):
-            if not isinstance(item, Mapping):
-                raise InstanceConfigError(f"{where}.items[{i}]: expected an instance config")
-            out.extend(resolve_instances({"kind": "uniform", **item}, f"{where}.items[{i}]"))
-        if not out:
-            raise InstanceConfigError(f"{where}: kind 'list' with no items")
-        return out
     try:
-        if kind in GENERATORS:
-            return _generate(kind, conf, where)
-        if kind == "collection":
-            return _collection(conf, where)
-        if kind == "file":
-            return _files(conf, where)
+        schema = instance_schema(str(kind))
+    except ValueError:
+        raise InstanceConfigError(
+            f"{where}.kind: unknown kind {kind!r}; choose one of {', '.join(instance_kinds())}"
+        ) from None
+    try:
+        merged = OmegaConf.merge(OmegaConf.structured(schema), dict(conf))
+    except OmegaConfBaseException as e:
+        key = getattr(e, "full_key", None) or getattr(e, "key", None) or ""
+        msg = str(getattr(e, "msg", e)).split("\n", 1)[0]
+        if "not in" in msg:  # an unknown field
+            allowed = [f.name for f in _fields(schema)]
+            msg = f"not a field of instance kind {kind!r}; allowed: {', '.join(allowed)}"
+        raise InstanceConfigError(f"{where}.{key}: {msg}" if key else f"{where}: {msg}") from None
+    out = OmegaConf.to_container(merged, resolve=True)
+    assert isinstance(out, dict)
+    return out
+
+
+def _fields(schema: type) -> tuple[Any, ...]:
+    import dataclasses
+
+    return dataclasses.fields(schema)
+
+
+def resolve_instances(conf: Mapping[str, Any], where: str = "instance") -> list[Instance]:
+    """The instances named by ``conf`` (a plain dict: an instance config of any kind)."""
+    checked = checked_instance_conf(conf, where)
+    kind = checked["kind"]
+    resolver = _SOURCES.get(kind, _generate)
+    try:
+        return resolver(checked, where)
     except InstanceConfigError:
         raise
     except (ValueError, OSError, KeyError) as e:
         raise InstanceConfigError(f"{where} ({kind}): {e}") from None
-    from mwt.runner.config import INSTANCE_KINDS
-
-    raise InstanceConfigError(
-        f"{where}.kind: unknown kind {kind!r}; choose one of {', '.join(INSTANCE_KINDS)}"
-    )
 
 
-def _generate(kind: str, conf: Mapping[str, Any], where: str) -> list[Instance]:
-    from mwt.instances import make
+def _generate(conf: dict[str, Any], where: str) -> list[Instance]:
+    from mwt.instances.kinds import get_kind
 
+    spec = get_kind(conf["kind"])
     sizes = _ints(conf.get("n"), f"{where}.n", minimum=3)
     if not sizes:
         raise InstanceConfigError(f"{where}.n: give the number of points")
     params = dict(conf.get("params") or {})
-    if kind == "levcopoulos":
-        return [make(kind, n=n, **params) for n in sizes]
-    seeds = _ints(conf.get("seed"), f"{where}.seed", minimum=0) or [0]
-    return [make(kind, n=n, seed=s, **params) for n, s in itertools.product(sizes, seeds)]
+    seeds: list[int | None] = list(_ints(conf.get("seed"), f"{where}.seed", minimum=0))
+    if not spec.seeded and seeds:
+        raise InstanceConfigError(f"{where}.seed: instance kind {spec.name!r} takes no seed")
+    if not seeds:
+        seeds = [0] if spec.seed_required else [None]
+    out = []
+    for n, s in itertools.product(sizes, seeds):
+        out.append(spec.make(n=n, **params) if s is None else spec.make(n=n, seed=s, **params))
+    return out
 
 
-def _collection(conf: Mapping[str, Any], where: str) -> list[Instance]:
+def _list(conf: dict[str, Any], where: str) -> list[Instance]:
+    out: list[Instance] = []
+    for i, item in enumerate(conf.get("items") or []):
+        if not isinstance(item, Mapping):
+            raise InstanceConfigError(f"{where}.items[{i}]: expected an instance config")
+        out.extend(resolve_instances({"kind": "uniform", **item}, f"{where}.items[{i}]"))
+    if not out:
+        raise InstanceConfigError(f"{where}: kind 'list' with no items")
+    return out
+
+
+def _collection(conf: dict[str, Any], where: str) -> list[Instance]:
     from mwt.instances.collection import load_collection
 
     ids = _as_list(conf.get("ids"), f"{where}.ids") or None
@@ -110,7 +146,7 @@ def _collection(conf: Mapping[str, Any], where: str) -> list[Instance]:
     return found
 
 
-def _files(conf: Mapping[str, Any], where: str) -> list[Instance]:
+def _files(conf: dict[str, Any], where: str) -> list[Instance]:
     from mwt.instances.io import read_instance
 
     paths = [str(p) for p in _as_list(conf.get("path"), f"{where}.path")]
@@ -122,3 +158,11 @@ def _files(conf: Mapping[str, Any], where: str) -> list[Instance]:
             raise InstanceConfigError(f"{where}.path: no such file {p}")
         out.append(read_instance(p, dedupe=bool(conf.get("dedupe", False))))
     return out
+
+
+#: The non-generator sources (their schemas: ``mwt.runner.config.SOURCE_SCHEMAS``).
+_SOURCES: dict[str, Callable[[dict[str, Any], str], list[Instance]]] = {
+    "collection": _collection,
+    "file": _files,
+    "list": _list,
+}

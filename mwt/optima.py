@@ -121,6 +121,25 @@ def optimum(
     return res.weight
 
 
+def store_optimum(
+    instance_or_points: Any,
+    weight: str,
+    value: float,
+    *,
+    path: str | os.PathLike[str] | None = None,
+) -> None:
+    """Cache ``value`` as the certified optimum of ``instance_or_points`` under ``weight``.
+
+    For callers that ran the exact solver themselves and checked ``info["optimal"]``
+    (e.g. :func:`mwt.instances.features.instance_features`, which needs the certificate).
+    """
+    if weight not in WEIGHTS:
+        raise ValueError(f"unknown weight {weight!r}; choose one of {', '.join(WEIGHTS)}")
+    p = Path(path) if path is not None else default_cache_path()
+    pts, sha, iid = _points_and_id(instance_or_points)
+    _store(p, sha, weight, float(value), int(pts.shape[0]), iid)
+
+
 def fill_optima(
     instances: Iterable[Instance],
     weights: Iterable[str] = WEIGHTS,

@@ -74,9 +74,7 @@ class KindSpec:
             if p.default is inspect.Parameter.empty and name not in params
         ]
         if missing:
-            raise ValueError(
-                f"instance kind {self.name!r} needs parameter(s) {', '.join(missing)}"
-            )
+            raise ValueError(f"instance kind {self.name!r} needs parameter(s) {', '.join(missing)}")
         return self.generate(**params)
 
 

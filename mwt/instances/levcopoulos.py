@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from mwt.instances.base import Instance
-from mwt.instances.generators import check_int, check_range, check_n_seed, in_general_position
+from mwt.instances.generators import check_int, check_n_seed, check_range, in_general_position
 from mwt.instances.kinds import kind
 
 _MAX_ATTEMPTS = 100

@@ -100,7 +100,8 @@ def generator_schema(kind: str) -> type:
     param_fields: list[tuple[str, Any, Any]] = []
     for p in spec.params:
         default = MISSING if p.default is inspect.Parameter.empty else p.default
-        param_fields.append((p.name, _omegaconf_type(hints.get(p.name, Any)), field(default=default)))
+        tp = _omegaconf_type(hints.get(p.name, Any))
+        param_fields.append((p.name, tp, field(default=default)))
     params_cls = _module_dataclass(f"{_camel(kind)}InstanceParams", param_fields)
     conf_fields: list[tuple[str, Any, Any]] = [
         ("kind", str, field(default=kind)),

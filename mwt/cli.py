@@ -3,8 +3,11 @@
 ::
 
     mwt instances generate KIND --n N [--seed S] [--param k=v ...] --out FILE
+    mwt instances kinds
     mwt instances list [--collection NAME]
-    mwt instances build --tsplib DIR
+    mwt instances build [--collection NAME ...] [--check] [--no-certify] [--tsplib DIR]
+    mwt instances evolve --n N --target greedy|delaunay|solver [--solver NAME --param k=v]
+              [--steps S] [--seed S] [--checkpoint FILE] --out FILE
     mwt solve FILE --solver greedy [--weight squared] [--seed S] [--param k=v ...]
               [--plot out.png] [--json out.json] [--dedupe]
     mwt draw FILE [--solver NAME | --edges EDGES] [--highlight EDGES] --out PNG
@@ -85,24 +88,64 @@ def _parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    inst = sub.add_parser("instances", help="generate, list and build instances")
+    inst = sub.add_parser("instances", help="generate, evolve, list and build instances")
     isub = inst.add_subparsers(dest="instances_command", required=True, metavar="ACTION")
     gen = isub.add_parser("generate", help="generate a point set and write it to a file")
-    gen.add_argument("kind", help="uniform, normal, clustered or levcopoulos")
+    gen.add_argument("kind", help="an instance kind (mwt instances kinds)")
     gen.add_argument("--n", type=int, required=True, help="number of points")
-    gen.add_argument("--seed", type=int, default=None, help="seed (random kinds)")
+    gen.add_argument("--seed", type=int, default=None, help="seed")
     gen.add_argument("--param", action="append", default=[], metavar="K=V", help="extra parameter")
     gen.add_argument("--id", default=None, help="instance id (default: from kind, n, seed)")
     gen.add_argument("--format", default=None, help="text, csv, tsplib or json (default: suffix)")
     gen.add_argument("--out", required=True, type=Path, help="output file")
     gen.set_defaults(func=_cmd_generate)
-    lst = isub.add_parser("list", help="list the committed instances")
-    lst.add_argument("--collection", default=None, help="only this collection (LD, LEV, TSPLIB)")
+    knd = isub.add_parser("kinds", help="list the instance kinds, their family and parameters")
+    knd.set_defaults(func=_cmd_kinds)
+    lst = isub.add_parser("list", help="list the committed instances (with --collection: features)")
+    lst.add_argument("--collection", default=None, help="one collection (e.g. LD, TSPLIB, EVO)")
     lst.set_defaults(func=_cmd_list)
-    bld = isub.add_parser("build", help="rewrite instances/ and its manifest (maintainers)")
-    bld.add_argument("--tsplib", type=Path, required=True, help="folder with the TSPLIB files")
+    bld = isub.add_parser(
+        "build", help="rebuild collections bit for bit and re-certify their optima (maintainers)"
+    )
+    bld.add_argument(
+        "--collection",
+        action="append",
+        default=None,
+        help="a collection to rebuild (repeatable; default: all but EVO, whose evolution "
+        "takes minutes)",
+    )
+    bld.add_argument(
+        "--check", action="store_true", help="build into a temporary folder and compare only"
+    )
+    bld.add_argument(
+        "--no-certify", action="store_true", help="keep the features; do not re-solve the optima"
+    )
+    bld.add_argument("--tsplib", type=Path, default=None, help="copy the TSPLIB files from here")
     bld.add_argument("--root", type=Path, default=None, help="output folder (default instances/)")
     bld.set_defaults(func=_cmd_build)
+    evo = isub.add_parser(
+        "evolve", help="evolve a point set on which a method is far from the optimum"
+    )
+    evo.add_argument("--n", type=int, required=True, help="number of points")
+    evo.add_argument(
+        "--target", default="greedy", help="greedy, delaunay or solver (with --solver)"
+    )
+    evo.add_argument("--solver", default=None, help="the solver whose mean gap is maximised")
+    evo.add_argument("--param", action="append", default=[], metavar="K=V", help="its parameter")
+    evo.add_argument("--solver-seeds", type=int, default=3, help="seeds 0..k-1 per evaluation")
+    evo.add_argument("--weight", default="euclidean", help="euclidean or squared")
+    evo.add_argument("--steps", type=int, default=200, help="generations of the (1+4) EA")
+    evo.add_argument("--offspring", type=int, default=4, help="mutants per step")
+    evo.add_argument("--seed", type=int, default=0, help="seed (start set and moves)")
+    evo.add_argument("--lo", type=float, default=0.0, help="box [lo, hi]^2")
+    evo.add_argument("--hi", type=float, default=1000.0)
+    evo.add_argument("--checkpoint", type=Path, default=None, help="resume from / save to")
+    evo.add_argument("--trace", type=Path, default=None, help="write the trace (CSV)")
+    evo.add_argument("--id", default=None, help="instance id")
+    evo.add_argument("--format", default=None, help="text, csv, tsplib or json (default: suffix)")
+    evo.add_argument("--out", required=True, type=Path, help="output point file")
+    evo.add_argument("--no-progress", action="store_true", help="no progress bar")
+    evo.set_defaults(func=_cmd_evolve)
 
     solve = sub.add_parser("solve", help="triangulate a point file and report its weight")
     _input_args(solve)
@@ -210,26 +253,127 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_kinds(args: argparse.Namespace) -> int:
+    from mwt.instances.kinds import FAMILIES, KIND_SPECS
+
+    for family in FAMILIES:
+        for spec in (s for s in KIND_SPECS.values() if s.family == family):
+            seed = "seed, " if spec.seed_required else ("[seed], " if spec.seeded else "")
+            params = ", ".join(
+                f"{p.name}={p.default!r}" if p.default is not p.empty else p.name
+                for p in spec.params
+            )
+            gp = "" if spec.general_position else "  (not in general position)"
+            print(f"{spec.name:20s} {family:13s} n, {seed}{params}")
+            print(f"{'':20s} {spec.description}{gp}")
+    return EXIT_OK
+
+
+#: Columns of ``mwt instances list --collection X`` (the manifest has more).
+LIST_COLUMNS = (
+    "id",
+    "family",
+    "n",
+    "hull_size",
+    "greedy_gap",
+    "delaunay_gap",
+    "skeleton_share",
+    "holes_faces",
+    "exact_seconds",
+    "optimum_euclidean",
+    "optimum_squared",
+)
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from mwt.instances import list_instances
 
-    df = list_instances()
-    if args.collection is not None:
-        names = sorted(set(df["collection"]))
-        if args.collection not in names:
-            raise CliError(
-                f"unknown collection {args.collection!r}; choose one of {', '.join(names)}"
-            )
-        df = df[df["collection"] == args.collection]
-    cols = ["id", "collection", "n", "generator", "seed", "duplicates", "file"]
-    print(df[cols].to_string(index=False))
+    if args.collection is None:
+        df = list_instances()
+        groups = df.groupby("collection", sort=False)
+        summary = groups.agg(
+            instances=("id", "size"),
+            n_min=("n", "min"),
+            n_max=("n", "max"),
+            families=("family", lambda f: ", ".join(dict.fromkeys(f))),
+        )
+        print(summary.to_string())
+        print("\nmwt instances list --collection NAME shows the instances and their features")
+        return EXIT_OK
+    try:
+        df = list_instances(args.collection)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    shown = df[list(LIST_COLUMNS)].copy()
+    for c in ("greedy_gap", "delaunay_gap"):
+        shown[c] = [f"{100 * v:.2f}%" if v == v else "" for v in shown[c]]
+    shown["skeleton_share"] = [f"{v:.2f}" if v == v else "" for v in shown["skeleton_share"]]
+    for c in ("optimum_euclidean", "optimum_squared"):
+        shown[c] = [f"{v:.10g}" if v == v else "n/a" for v in shown[c]]
+    print(shown.to_string(index=False))
     return EXIT_OK
 
 
 def _cmd_build(args: argparse.Namespace) -> int:
-    from mwt.instances.collection import build
+    from mwt.instances.collection import build, check
 
-    print(f"wrote {build(args.tsplib, args.root)}")
+    if args.check:
+        problems = check(args.collection, certify=not args.no_certify)
+        for p in problems:
+            print(f"  {p}")
+        what = ", ".join(args.collection) if args.collection else "every collection but EVO"
+        if problems:
+            raise CliError(f"{len(problems)} difference(s) rebuilding {what}", EXIT_FAILURE)
+        print(f"rebuilt {what} bit for bit" + ("" if args.no_certify else ", optima re-certified"))
+        return EXIT_OK
+    path = build(
+        args.collection,
+        root=args.root,
+        tsplib_dir=args.tsplib,
+        certify=not args.no_certify,
+        progress=True,
+    )
+    print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _cmd_evolve(args: argparse.Namespace) -> int:
+    from mwt.atomic import atomic_write_text
+    from mwt.instances.base import Instance
+    from mwt.instances.evolve import evolve, trace_csv
+    from mwt.instances.io import detect_format, format_instance
+
+    inst = evolve(
+        args.n,
+        args.seed,
+        target=args.target,
+        steps=args.steps,
+        offspring=args.offspring,
+        lo=args.lo,
+        hi=args.hi,
+        weight=args.weight,
+        solver=args.solver,
+        solver_params=parse_params(args.param),
+        solver_seeds=args.solver_seeds,
+        checkpoint=args.checkpoint,
+        progress=not args.no_progress,
+        id=args.id,
+    )
+    trace = inst.metadata["trace"]
+    meta = {k: v for k, v in inst.metadata.items() if k != "trace"}
+    text = format_instance(
+        Instance(inst.id, inst.points, meta), detect_format(args.out, args.format)
+    )
+    outputs = [(args.out, text)]
+    if args.trace is not None:
+        outputs.append((args.trace, trace_csv(trace)))
+    for path, body in outputs:
+        atomic_write_text(path, body)
+    start, best = trace["best_gap"][0], trace["best_gap"][-1]
+    print(
+        f"wrote {inst.id} (n={inst.n}) to {args.out}: {args.target} gap "
+        f"{100 * start:.3f}% at the start, {100 * best:.3f}% after {trace['step'][-1]} steps"
+    )
     return EXIT_OK
 
 

@@ -96,7 +96,7 @@ def wheel(
 def concentric(
     n: int,
     seed: int,
-    rings: int = 4,
+    rings: int = 2,
     jitter: float = 1e-3,
     radius: float = 1000.0,
     *,

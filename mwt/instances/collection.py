@@ -37,6 +37,7 @@ import numpy as np
 
 from mwt.atomic import atomic_write_text
 from mwt.instances.base import Instance
+from mwt.instances.evolve import trace_csv
 from mwt.instances.features import FEATURE_COLUMNS, instance_features
 from mwt.instances.io import InstanceError, read_instance, read_raw, write_instance
 from mwt.instances.kinds import KIND_SPECS, make
@@ -289,7 +290,7 @@ def _write_member(coll: str, m: Member, inst: Instance, root: Path, tsplib_dir: 
         meta = {k: v for k, v in inst.metadata.items() if k not in ("roles", "trace")}
         write_instance(Instance(m.id, inst.points, meta), root / rel)
         if "trace" in inst.metadata:
-            atomic_write_text(root / f"{coll}/{m.id}.trace.csv", _trace_csv(inst.metadata["trace"]))
+            atomic_write_text(root / f"{coll}/{m.id}.trace.csv", trace_csv(inst.metadata["trace"]))
         n_file = inst.n
         params = dict(inst.metadata.get("params", {}))
         generator = str(inst.metadata["generator"])
@@ -308,14 +309,6 @@ def _write_member(coll: str, m: Member, inst: Instance, root: Path, tsplib_dir: 
         "duplicates": n_file - inst.n,
         "dedupe": policy,
     }
-
-
-def _trace_csv(trace: dict[str, list[Any]]) -> str:
-    keys = list(trace)
-    lines = [",".join(keys)]
-    for values in zip(*(trace[k] for k in keys), strict=True):
-        lines.append(",".join(repr(v) if isinstance(v, float) else str(v) for v in values))
-    return "\n".join(lines) + "\n"
 
 
 def _cell(v: Any) -> str:

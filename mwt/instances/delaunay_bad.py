@@ -21,8 +21,9 @@ short edges and needs only two long edges to reach q.
   concentric circle. Delaunay fans between them with about n long edges; the optimum
   needs three long edges.
 
-Each arc point is moved radially by a seeded relative amount ``jitter`` (default
-1e-9), which breaks the exact cocircularity of the arc without changing the fan.
+The seed draws the arc points' angles (the ends of each arc are fixed) and moves each
+radially by a relative amount in ``[-jitter, jitter]`` (default 1e-9), which breaks
+the exact cocircularity of an arc without changing the fan.
 """
 
 from __future__ import annotations
@@ -37,9 +38,12 @@ from mwt.instances.kinds import kind
 def _arc(
     rng: np.random.Generator, k: int, centre_deg: float, angle: float, r: float, jitter: float
 ) -> np.ndarray:
-    """``k`` points evenly spaced in angle over ``angle`` degrees centred on
-    ``centre_deg``, radius ``r`` times ``1 + U(-jitter, jitter)``."""
-    theta = np.radians(centre_deg + np.linspace(-angle / 2.0, angle / 2.0, k))
+    """``k`` points on the arc of ``angle`` degrees centred on ``centre_deg``: both ends
+    and ``k - 2`` sorted uniform angles between them; radius ``r`` times
+    ``1 + U(-jitter, jitter)``."""
+    half = angle / 2.0
+    inner = np.sort(rng.uniform(-half, half, size=k - 2))
+    theta = np.radians(centre_deg + np.concatenate([[-half], inner, [half]]))
     radius = r * (1.0 + rng.uniform(-jitter, jitter, size=k))
     return np.column_stack([radius * np.cos(theta), radius * np.sin(theta)])
 

@@ -222,6 +222,15 @@ def evolve(
     return Instance(id or f"evo-{target}-n{n}-s{seed}", state["points"], meta)
 
 
+def trace_csv(trace: dict[str, list[Any]]) -> str:
+    """The trace as CSV text (floats as repr: they read back bit for bit)."""
+    keys = list(trace)
+    lines = [",".join(keys)]
+    for values in zip(*(trace[k] for k in keys), strict=True):
+        lines.append(",".join(repr(v) if isinstance(v, float) else str(v) for v in values))
+    return "\n".join(lines) + "\n"
+
+
 def _valid_mutant(
     rng: np.random.Generator, points: np.ndarray, move: str, lo: float, hi: float
 ) -> np.ndarray:

@@ -1,4 +1,5 @@
-"""Instance generators, the Levcopoulos set and the committed collections."""
+"""Instance generators, the kind registry, the Levcopoulos set and the committed
+collections' files (their features and optima: tests/test_instances_library.py)."""
 
 from __future__ import annotations
 
@@ -30,9 +31,13 @@ from mwt.instances.collection import (
     LD_COUNT,
     LD_SIZES,
     MANIFEST_COLUMNS,
+    TSPLIB_NAMES,
     instances_dir,
     ld_seed,
+    tsplib_source_dir,
 )
+from mwt.instances.kinds import FAMILIES, KIND_SPECS, get_kind
+from mwt.runner.config import CONF_DIR
 
 
 def exact_collinear_triples(pts: np.ndarray) -> list[tuple[int, int, int]]:
@@ -223,7 +228,202 @@ def test_levcopoulos_49_is_closest_to_the_papers_greedy_weight():
     assert weights[49] == pytest.approx(524.75, abs=0.01)
 
 
-# --- the committed collection -------------------------------------------------------------------
+# --- the kind registry: every kind keeps the promises of its spec ---------------------------
+
+#: Small, valid arguments per kind (n chosen for each kind's own constraints).
+SMALL_N = {"levcopoulos": 30, "wheel": 24, "double_arc": 24}
+
+
+def _small(spec, seed):
+    n = SMALL_N.get(spec.name, 30)
+    if spec.name == "levcopoulos":  # deterministic unless jittered
+        return spec.make(n=n, seed=seed, jitter=0.01)
+    return spec.make(n=n, seed=seed)
+
+
+@pytest.mark.parametrize("name", sorted(KIND_SPECS))
+def test_every_kind_is_seeded_deterministic_and_keeps_its_promises(name):
+    spec = get_kind(name)
+    assert spec.family in FAMILIES and spec.description
+    a, b, c = _small(spec, 7), _small(spec, 7), _small(spec, 8)
+    assert a.n == SMALL_N.get(name, 30)  # the stated n
+    assert np.array_equal(a.points, b.points) and a.sha256 == b.sha256  # seeded determinism
+    assert a.sha256 != c.sha256  # the seed matters
+    assert np.isfinite(a.points).all()
+    assert a.metadata["generator"] == name and a.metadata["seed"] == 7
+    assert len(np.unique(a.points, axis=0)) == a.n  # never duplicates
+    if spec.general_position:
+        assert _core.first_collinear_triple(a.points) is None, name
+    # the metadata's params reproduce the instance through the registry
+    again = make(name, n=a.n, seed=7, **a.metadata["params"])
+    assert again.sha256 == a.sha256
+    res = mwt.solve(a, "greedy")
+    assert res.valid
+
+
+@pytest.mark.parametrize("name", sorted(KIND_SPECS))
+def test_every_kind_has_a_config_file_that_composes(name, tmp_path):
+    from omegaconf import OmegaConf
+    from runner_helpers import compose_study
+
+    from mwt.runner.instances import resolve_instances
+
+    assert (CONF_DIR / "instance" / f"{name}.yaml").is_file()
+    n = SMALL_N.get(name, 12) if name != "levcopoulos" else 12
+    cfg = compose_study(tmp_path, ["solver=greedy", f"instance={name}", f"instance.n={n}"])
+    conf = OmegaConf.to_container(cfg.instance, resolve=True)
+    assert conf["kind"] == name
+    assert set(conf["params"]) == set(get_kind(name).param_names())  # typed by its schema
+    (inst,) = resolve_instances(conf)
+    assert inst.n == n and inst.metadata["generator"] == name
+
+
+def test_every_config_file_names_a_kind():
+    from mwt.runner.config import instance_kinds
+
+    files = {p.stem for p in (CONF_DIR / "instance").glob("*.yaml")}
+    assert files == set(instance_kinds())
+
+
+def test_a_wrong_instance_parameter_fails_when_composing_or_planning(tmp_path):
+    from hydra.errors import ConfigCompositionException
+    from runner_helpers import compose_study
+
+    from mwt.runner.instances import InstanceConfigError, resolve_instances
+
+    with pytest.raises(ConfigCompositionException, match="angel"):
+        compose_study(tmp_path, ["instance=kirkpatrick", "instance.params.angel=3"])
+    with pytest.raises(InstanceConfigError, match=r"instance.params.angle: .*abc"):
+        resolve_instances({"kind": "kirkpatrick", "n": 10, "params": {"angle": "abc"}})
+    with pytest.raises(InstanceConfigError, match="angel: not a field"):
+        resolve_instances({"kind": "kirkpatrick", "n": 10, "params": {"angel": 3.0}})
+    with pytest.raises(
+        InstanceConfigError, match=r"instance.name: not a field of instance kind 'uniform'"
+    ):
+        resolve_instances({"kind": "uniform", "n": 10, "name": "LD"})
+    with pytest.raises(InstanceConfigError, match="unknown kind 'spiral'; choose one of uniform"):
+        resolve_instances({"kind": "spiral", "n": 10})
+    with pytest.raises(InstanceConfigError, match="angle.*must be in"):
+        resolve_instances({"kind": "kirkpatrick", "n": 10, "params": {"angle": 200.0}})
+
+
+def test_a_kind_registered_later_is_a_config_kind_too():
+    from mwt.instances import kinds
+    from mwt.runner.config import instance_kinds, instance_schema
+    from mwt.runner.instances import resolve_instances
+
+    @kinds.kind("structured", "a test kind: points on the parabola y = x^2")
+    def parabola_for_test(n: int, seed: int, scale: float = 1.0, *, id: str | None = None):
+        x = np.random.default_rng(seed).permutation(n).astype(float)
+        return mwt.instances.Instance(
+            id or "p",
+            np.column_stack([x, scale * x * x]),
+            {"generator": "parabola_for_test", "seed": seed, "params": {"scale": scale}},
+        )
+
+    try:
+        assert "parabola_for_test" in instance_kinds()
+        assert instance_schema("parabola_for_test").__name__ == "ParabolaForTestInstanceConf"
+        (inst,) = resolve_instances(
+            {"kind": "parabola_for_test", "n": 5, "seed": 1, "params": {"scale": 2.0}}
+        )
+        assert inst.points[:, 1].tolist() == [2 * x * x for x in inst.points[:, 0].tolist()]
+    finally:
+        del kinds.KIND_SPECS["parabola_for_test"], kinds.KINDS["parabola_for_test"]
+
+
+# --- the gap that makes each family what it is -----------------------------------------------
+
+
+def _ratio(inst, solver, weight="euclidean"):
+    opt = mwt.solve(inst, "exact", weight=weight)
+    assert opt.info["optimal"] and opt.valid
+    return mwt.solve(inst, solver, weight=weight).weight / opt.weight
+
+
+@pytest.mark.parametrize("gen", ["kirkpatrick", "double_arc"])
+def test_delaunay_gap_grows_linearly_with_n(gen):
+    ratios = [_ratio(make(gen, n=n, seed=1), "delaunay") for n in (12, 24, 48)]
+    assert ratios[0] < ratios[1] < ratios[2]
+    slope = {"kirkpatrick": 0.2, "double_arc": 0.07}[gen]  # measured: 0.21, 0.08 per point
+    assert ratios[2] >= 1 + slope * 48, ratios
+    # and greedy stays close to the optimum on them: it is Delaunay that fails
+    assert _ratio(make(gen, n=24, seed=1), "greedy") < 1.05
+
+
+def test_delaunay_is_the_fan_from_the_centre_on_kirkpatrick():
+    inst = make("kirkpatrick", n=30, seed=3)
+    edges = {tuple(e) for e in mwt.solve(inst, "delaunay").edges.tolist()}
+    centre = inst.n - 1
+    assert all((i, centre) in edges for i in range(centre))
+
+
+@pytest.mark.parametrize("jitter", [0.001, 0.01])
+def test_jittered_levcopoulos_stays_greedy_bad(jitter):
+    # measured on LEV49: 1.59 (jitter 0.001), 1.41 (0.01), 1.25 (0.2)
+    assert _ratio(levcopoulos(49, seed=1, jitter=jitter), "greedy") >= 1.3
+    assert _ratio(levcopoulos(49, pulling=14), "greedy") >= 1.6  # more pulling vertices
+
+
+@pytest.mark.parametrize(("gen", "n"), [("wheel", 24), ("concentric", 40)])
+def test_wheels_and_rings_need_the_holes_path(gen, n):
+    res = mwt.solve(make(gen, n=n, seed=1), "exact")
+    assert res.info["optimal"] and res.info["nonsimple_faces"] >= 1
+
+
+@pytest.mark.parametrize("gen", ["regular_polygon", "near_cocircular", "convex"])
+def test_on_cocircular_and_convex_sets_the_skeleton_fixes_little_beyond_the_hull(gen):
+    inst = make(gen, n=40, seed=1)
+    res = mwt.solve(inst, "exact")
+    hull = len(_core.convex_hull(inst.points))
+    assert res.info["skeleton_edges"] <= hull + 0.3 * (len(res.edges) - hull)
+    assert res.info["largest_face"] >= 0.9 * inst.n
+
+
+def _convex_polygon_mwt(pts: np.ndarray) -> float:
+    """Gilbert/Klincsek DP over a convex polygon (vertices in order), in plain Python."""
+    n = len(pts)
+    d = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+    inner = np.zeros((n, n))
+    for span in range(2, n):
+        for i in range(n - span):
+            j = i + span
+            inner[i, j] = min(
+                inner[i, k]
+                + inner[k, j]
+                + (d[i, k] if k > i + 1 else 0.0)
+                + (d[k, j] if j > k + 1 else 0.0)
+                for k in range(i + 1, j)
+            )
+    return inner[0, n - 1] + sum(d[i, (i + 1) % n] for i in range(n))
+
+
+def test_convex_position_optimum_is_the_polygon_dp():
+    for seed in (1, 2):
+        inst = make("convex", n=25, seed=seed)
+        assert len(_core.convex_hull(inst.points)) == inst.n
+        exact = mwt.solve(inst, "exact").weight
+        assert exact == pytest.approx(_convex_polygon_mwt(inst.points), rel=1e-12)
+
+
+def test_grid_is_degenerate_and_lines_fool_delaunay():
+    g = make("grid", n=40, seed=1)
+    assert _core.first_collinear_triple(g.points) is not None
+    assert np.array_equal(g.points, np.round(g.points))
+    assert mwt.solve(g, "exact").valid
+    assert _ratio(make("lines", n=60, seed=1), "delaunay") >= 1.2  # measured 1.6
+
+
+def test_multiscale_clusters_span_orders_of_magnitude():
+    from scipy.spatial import cKDTree
+
+    inst = make("multiscale_clusters", n=300, seed=1)
+    d, _ = cKDTree(inst.points).query(inst.points, k=2)
+    nn = d[:, 1]
+    assert np.percentile(nn, 95) / np.percentile(nn, 5) >= 100
+
+
+# --- the committed collections' files ------------------------------------------------------
 
 
 def test_manifest_lists_the_collections():
@@ -234,16 +434,21 @@ def test_manifest_lists_the_collections():
     assert len(ld) == len(LD_SIZES) * LD_COUNT
     assert set(ld["n"]) == set(LD_SIZES)
     assert ld.set_index("id").loc["LD120-7", "seed"] == ld_seed(120, 7)
-    assert set(df[df["collection"] == "TSPLIB"]["id"]) == {"a280", "eil51", "kroA100"}
+    assert set(df[df["collection"] == "TSPLIB"]["id"]) == set(TSPLIB_NAMES)
     assert "LEV49" in set(df["id"])
+    assert set(df["collection"]) >= {"GREEDYBAD", "DELAUNAYBAD", "HARDEXACT", "STRUCTURED"}
+    assert df["id"].is_unique
     for f in df["file"]:
         assert (instances_dir() / f).is_file()
+    for row in df.itertuples():  # the family of a generated instance is its kind's
+        if row.generator in KIND_SPECS:
+            assert row.family == KIND_SPECS[row.generator].family, row.id
 
 
 def test_every_generated_instance_regenerates_bit_for_bit():
     df = list_instances()
-    generated = df[df["generator"] != "tsplib"]
-    assert len(generated) >= 50
+    generated = df[~df["generator"].isin(["tsplib", "evolve"])]
+    assert len(generated) >= 120
     for row in generated.itertuples():
         again = regenerate(row.id)
         stored = load_instance(row.id)
@@ -259,14 +464,36 @@ def test_load_collection_filters_by_n_and_number():
     assert len(load_collection("LD", n=160)) == 10
     one = insts[0]
     assert one.metadata["seed"] == 40001 and one.metadata["collection"] == "LD"
+    wheels = load_collection("HARDEXACT", n=40, ids=[2])
+    assert [i.id for i in wheels] == [
+        f"{k}-n40-s2" for k in ("regular_polygon", "wheel", "concentric", "near_cocircular")
+    ]
+
+
+def test_load_collection_as_a_frame_carries_the_features():
+    df = load_collection("DELAUNAYBAD", n=[40, 80], as_frame=True)
+    assert list(df.index) == [i.id for i in df["instance"]]
+    assert (df["n"] == [i.n for i in df["instance"]]).all()
+    for col in (
+        "hull_size",
+        "delaunay_gap",
+        "greedy_gap",
+        "skeleton_share",
+        "holes_faces",
+        "exact_seconds",
+        "optimum_euclidean",
+        "optimum_squared",
+        "certificate",
+    ):
+        assert col in df.columns
+    assert (df["delaunay_gap"] > 2.0).all()  # Delaunay at least 3x the optimum at n >= 40
+    assert (df["hull_size"] == df["n"]).all()  # both constructions are in convex position
 
 
 def test_unknown_ids_and_collections_suggest_close_matches():
     with pytest.raises(InstanceError, match="unknown instance id 'LD40-11'; close matches: LD40-1"):
         load_instance("LD40-11")
-    with pytest.raises(
-        InstanceError, match="unknown collection 'ld'; choose one of LD, LEV, TSPLIB"
-    ):
+    with pytest.raises(InstanceError, match="unknown collection 'ld'; choose one of DELAUNAYBAD"):
         load_collection("ld")
     with pytest.raises(InstanceError, match="no instance of collection 'LD' matches"):
         load_collection("LD", n=[41])
@@ -286,49 +513,47 @@ def test_a_changed_file_is_detected(tmp_path, monkeypatch):
         load_instance("LD40-1")
 
 
-def test_a280_needs_dedupe_and_then_triangulates():
+def test_tsplib_duplicates_are_handled_as_documented():
+    # a280: nodes 171 and 172 are both (80, 25). TSPLIB users keep the first.
+    row = list_instances("TSPLIB").set_index("id").loc["a280"]
+    assert row["dedupe"] == "keep_first" and row["duplicates"] == 1 and row["n"] == 279
+    inst = load_instance("a280")
+    assert inst.n == 279 and inst.metadata["dedupe"] == "keep_first"
+    assert len(inst.metadata["dropped_duplicates"]) == 1
     with pytest.raises(
         InstanceError, match=r"a280.tsp:\d+: point \(80.0, 25.0\) duplicates .*a280.tsp:\d+"
     ):
-        load_instance("a280")
-    inst = load_instance("a280", dedupe=True)
-    assert inst.n == 279
-    assert len(inst.metadata["dropped_duplicates"]) == 1
+        load_instance("a280", dedupe=False)
+    everything = load_collection("TSPLIB", n=[279, 51, 52, 100])  # loading the collection works
+    assert {i.id for i in everything} == {"a280", "eil51", "berlin52", "kroA100"}
     for solver in ("delaunay", "greedy"):
         res = mwt.solve(inst, solver)
         report = mwt.validate(inst.points, res.edges)
         assert report.valid, (solver, report.problems[:3])
-        assert res.valid
 
 
 def test_tsplib_copies_are_verbatim():
-    from pathlib import Path
-
-    shared = Path(__file__).resolve().parents[2] / "shared" / "data" / "tsplib"
+    shared = tsplib_source_dir()
     if not shared.is_dir():
-        pytest.skip("shared/data/tsplib is not beside the repository")
-    for name in ("a280", "eil51", "kroA100"):
+        pytest.skip(f"{shared} is not there (set MWT_TSPLIB)")
+    for name in TSPLIB_NAMES:
         assert (instances_dir() / "TSPLIB" / f"{name}.tsp").read_bytes() == (
             shared / f"{name}.tsp"
         ).read_bytes()
     assert read_instance(instances_dir() / "TSPLIB" / "eil51.tsp").n == 51
 
 
-def test_rebuilding_the_collection_reproduces_every_file_byte_for_byte(tmp_path):
-    from mwt.instances.collection import build
+def test_rebuilding_collections_reproduces_every_file_byte_for_byte():
+    from mwt.instances.collection import check
 
-    committed = instances_dir()
-    build(committed / "TSPLIB", root=tmp_path)
-    made = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
-    # The optima cache (instances/optima.csv and its lock) is not part of the collection.
-    kept = sorted(
-        p.relative_to(committed)
-        for p in committed.rglob("*")
-        if p.is_file() and not p.name.startswith("optima.csv")
+    # Files and every manifest cell but the features (re-certifying: the slow test below).
+    assert (
+        check(
+            ["LD", "LEV", "TSPLIB", "GREEDYBAD", "DELAUNAYBAD", "HARDEXACT", "STRUCTURED"],
+            certify=False,
+        )
+        == []
     )
-    assert made == kept
-    for rel in made:
-        assert (tmp_path / rel).read_bytes() == (committed / rel).read_bytes(), rel
 
 
 def test_collinear_filter_is_off_above_the_auto_limit_unless_asked():

@@ -232,7 +232,8 @@ def _load(args: argparse.Namespace) -> Any:
         manifest_row(args.file)
     except ValueError as exc:
         raise CliError(f"{args.file}: no such file, and {exc}") from None
-    return load_instance(args.file, dedupe=args.dedupe)
+    # A committed instance: its collection's documented duplicate handling, or --dedupe.
+    return load_instance(args.file, dedupe=True if args.dedupe else None)
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:

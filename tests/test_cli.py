@@ -15,6 +15,7 @@ import pytest
 import mwt
 from mwt import cli
 from mwt.instances import load_instance, read_instance
+from mwt.instances.collection import instances_dir
 
 TRIANGLE = "0 0\n1 0\n0 1\n"
 SQUARE = "0 0\n1 0\n0 1\n1 1\n"
@@ -120,13 +121,15 @@ def test_dedupe_flag(tmp_path, mwt_main):
     assert json.loads((tmp_path / "o.json").read_text())["n"] == 4
 
 
-def test_a280_from_the_collection_needs_dedupe(tmp_path):
+def test_a280_from_the_collection_uses_its_documented_duplicate_handling(tmp_path):
+    # By id, a committed instance loads as its collection documents (TSPLIB: keep the
+    # first of repeated points); the file itself still needs --dedupe.
     r = run("solve", "a280", "--solver", "greedy", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "(n=279," in r.stdout and "valid     yes" in r.stdout
+    r = run("solve", str(instances_dir() / "TSPLIB" / "a280.tsp"), cwd=tmp_path)
     assert r.returncode == 2
     assert "duplicates" in r.stderr and "--dedupe" in r.stderr
-    r = run("solve", "a280", "--solver", "greedy", "--dedupe", cwd=tmp_path)
-    assert r.returncode == 0, r.stderr
-    assert "valid     yes" in r.stdout
 
 
 TSP = "NAME : t\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : {ewt}\nNODE_COORD_SECTION\n"

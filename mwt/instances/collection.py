@@ -242,9 +242,8 @@ def regenerate(id: str) -> Instance:
     row = manifest_row(id)
     if row["generator"] == "tsplib":
         raise InstanceError(f"instance {id!r} is a TSPLIB file, not generated")
-    params: dict[str, Any] = json.loads(row["params"])
-    member = Member(id, row["generator"], int(row["n"]), int(row["seed"]) if row["seed"] else None)
-    inst = _make(Member(member.id, member.kind, member.n, member.seed, params))
+    seed = int(row["seed"]) if row["seed"] else None
+    inst = _make(Member(id, row["generator"], int(row["n"]), seed, json.loads(row["params"])))
     return Instance(id, inst.points, {**inst.metadata, "collection": row["collection"]})
 
 

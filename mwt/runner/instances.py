@@ -10,6 +10,7 @@ study with a message naming it, and leaves no record behind.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -64,18 +65,12 @@ def checked_instance_conf(conf: Mapping[str, Any], where: str = "instance") -> d
         key = getattr(e, "full_key", None) or getattr(e, "key", None) or ""
         msg = str(getattr(e, "msg", e)).split("\n", 1)[0]
         if "not in" in msg:  # an unknown field
-            allowed = [f.name for f in _fields(schema)]
+            allowed = [f.name for f in dataclasses.fields(schema)]
             msg = f"not a field of instance kind {kind!r}; allowed: {', '.join(allowed)}"
         raise InstanceConfigError(f"{where}.{key}: {msg}" if key else f"{where}: {msg}") from None
     out = OmegaConf.to_container(merged, resolve=True)
     assert isinstance(out, dict)
     return out
-
-
-def _fields(schema: type) -> tuple[Any, ...]:
-    import dataclasses
-
-    return dataclasses.fields(schema)
 
 
 def resolve_instances(conf: Mapping[str, Any], where: str = "instance") -> list[Instance]:

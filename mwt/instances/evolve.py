@@ -311,8 +311,8 @@ def _load_checkpoint(path: str | Path | None, params: dict[str, Any]) -> dict[st
 #: The ACO fitness uses a short run (ants=10, cycles=50, the paper's beta = 5 and
 #: elitist update otherwise) as a proxy; the report measures the paper-length ACO.
 EVO_ACO = {"ants": 10, "cycles": 50}
-EVO_GREEDY_STEPS = {40: 2000, 80: 1000, 160: 500}
-EVO_ACO_STEPS = {40: 400, 80: 200, 160: 60}
+EVO_GREEDY_STEPS = {40: 20000, 80: 8000, 160: 4000}
+EVO_ACO_STEPS = {40: 4000, 80: 1300, 160: 220}
 EVO_MEMBERS: tuple[Member, ...] = tuple(
     [
         Member(

@@ -25,6 +25,7 @@ runner:
   progress: true
   fsync: false
   dry_run: false
+  stale: error         # stored runs of another solver version: error | rerun | keep
 
 hydra:
   # Deterministic folders (no timestamps): rerunning a study resumes it.

@@ -13,7 +13,7 @@ from omegaconf import DictConfig
 
 from mwt.runner.config import CONF_DIR, register_configs
 from mwt.store.files import RunStore
-from mwt.store.records import VOLATILE_FIELDS
+from mwt.store.records import stable_view
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -47,6 +47,5 @@ def stable_records(base: Path, name: str) -> dict[str, dict]:
 
     out = {}
     for rec in RunStore.for_experiment(name, base).records():
-        kept = {k: v for k, v in rec.items() if k not in VOLATILE_FIELDS and k != "experiment"}
-        out[rec["key"]] = json.loads(dumps(kept))  # arrays as their exact bytes
+        out[rec["key"]] = json.loads(dumps(stable_view(rec)))  # arrays as their exact bytes
     return out

@@ -122,7 +122,7 @@ def test_trace_shapes_and_monotone_best() -> None:
     assert np.array_equal(ev, 10 * np.arange(1, 26))
     assert r.evaluations == 250
     assert best[-1] == r.weight
-    assert r.info["stop_reason"] == "cycles"
+    assert r.info["stop_reason"] == "iterations"
     assert r.info["tau0"] > 0
 
 
@@ -138,10 +138,10 @@ def test_default_tau0_and_explicit_tau0() -> None:
 def test_optional_stops_and_progress() -> None:
     pts = uniform(40, 14)
     r = mwt.solve(pts, "aco", seed=0, cycles=500, ants=5, target_weight=1e300)
-    assert r.info["stop_reason"] == "target_weight" and r.info["cycles_done"] == 1
+    assert r.info["stop_reason"] == "target" and r.info["iterations"] == 1
     r = mwt.solve(pts, "aco", seed=0, cycles=10_000, ants=5, stagnation=4)
     assert r.info["stop_reason"] == "stagnation"
-    assert r.info["cycles_done"] == r.info["best_cycle"] + 4
+    assert r.info["iterations"] == r.info["best_iteration"] + 4
     calls: list[tuple[int, int, float]] = []
 
     def progress(done: int, total: int, best: float) -> bool:
@@ -246,6 +246,6 @@ def test_quality_beats_delaunay_on_ld40_full_paper_run() -> None:
 
 def test_progress_bar_and_bad_progress() -> None:
     r = mwt.solve(uniform(20, 3), "aco", seed=0, cycles=12, ants=3, progress=True)
-    assert r.valid and r.info["cycles_done"] == 12
+    assert r.valid and r.info["iterations"] == 12
     with pytest.raises(ValueError, match="progress"):
         mwt.solve(uniform(20, 3), "aco", seed=0, cycles=2, ants=3, progress="yes")

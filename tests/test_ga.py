@@ -30,31 +30,31 @@ def test_valid_result_and_trace(pts40: np.ndarray) -> None:
     assert r.valid, r.validation
     t = r.trace
     for key in (
-        "best_weight",
-        "worst_weight",
-        "mean_weight",
-        "best_fitness",
-        "worst_fitness",
-        "mean_fitness",
+        "iteration",
+        "evaluations",
+        "seconds",
+        "best",
+        "population_mean",
+        "population_worst",
         "crossovers",
         "mutations",
     ):
         assert len(t[key]) == 61, key
-    best = t["best_weight"]
+    best = t["best"]
+    assert t["iteration"].tolist() == list(range(61))  # row 0: the initial population
     assert np.all(np.diff(best) <= 0), "elitism: the best weight never increases"
-    assert np.all(t["worst_weight"] >= t["best_weight"])
+    assert np.all(t["population_worst"] >= t["population_mean"])
+    assert np.all(t["population_mean"] >= best)
+    assert t["evaluations"][0] == 20 and t["evaluations"][-1] == r.evaluations
+    assert np.all(np.diff(t["evaluations"]) >= 0) and np.all(np.diff(t["seconds"]) >= 0)
     # The core re-sums the best canonically: bitwise the facade's total; the
     # trace holds the exact fixed-point weight converted to f64 (an ulp off).
     assert r.weight == r.info["core_weight"]
     assert abs(best[-1] - r.weight) <= 1e-13 * r.weight
-    # Fitness = total of all n(n-1)/2 lengths - weight (§2.2).
-    i, j = np.triu_indices(40, 1)
-    total = np.linalg.norm(pts40[i] - pts40[j], axis=1).sum()
-    assert np.allclose(t["best_fitness"], total - best, rtol=0, atol=1e-6 * total)
     assert t["crossovers"][0] == 0 and t["crossovers"][1:].sum() > 0
     assert t["mutations"][1:].sum() > 0
     assert best[-1] < best[0]
-    assert r.info["stop"] == "generations" and r.info["generations"] == 60
+    assert r.info["stop_reason"] == "iterations" and r.info["iterations"] == 60
     assert r.info["memory_bytes"] > 0
     assert r.evaluations > 20
 
@@ -71,13 +71,13 @@ def test_valid_result_and_trace(pts40: np.ndarray) -> None:
 def test_variants_are_valid(pts40: np.ndarray, params: dict) -> None:
     r = mwt.solve(pts40, "ga", seed=2, **{"popsize": 12, "generations": 30, **params})
     assert r.valid, r.validation
-    assert np.all(np.diff(r.trace["best_weight"]) <= 0)
+    assert np.all(np.diff(r.trace["best"]) <= 0)
 
 
 def test_squared_weight(pts40: np.ndarray) -> None:
     r = mwt.solve(pts40, "ga", weight="squared", seed=4, popsize=10, generations=20)
     assert r.valid and r.weight_type == "squared"
-    assert abs(r.trace["best_weight"][-1] - r.weight) <= 1e-13 * r.weight
+    assert abs(r.trace["best"][-1] - r.weight) <= 1e-13 * r.weight
 
 
 def test_deterministic_per_seed(pts40: np.ndarray) -> None:
@@ -88,8 +88,9 @@ def test_deterministic_per_seed(pts40: np.ndarray) -> None:
     assert np.array_equal(a.edges, b.edges)
     assert a.weight.hex() == b.weight.hex()
     for k in a.trace:
-        assert np.array_equal(a.trace[k], b.trace[k]), k
-    assert not np.array_equal(a.trace["mean_weight"], c.trace["mean_weight"])
+        if k != "seconds":
+            assert np.array_equal(a.trace[k], b.trace[k]), k
+    assert not np.array_equal(a.trace["population_mean"], c.trace["population_mean"])
 
 
 @pytest.mark.parametrize(
@@ -125,11 +126,11 @@ def test_unknown_param(pts40: np.ndarray) -> None:
 
 def test_termination_conditions(pts40: np.ndarray) -> None:
     r = mwt.solve(pts40, "ga", seed=0, popsize=10, generations=10_000, eps=1.0)
-    assert (r.info["stop"], r.info["generations"]) == ("converged", 1)
+    assert (r.info["stop_reason"], r.info["iterations"]) == ("converged", 1)
     r = mwt.solve(pts40, "ga", seed=0, popsize=10, generations=10_000, target_weight=1e12)
-    assert r.info["stop"] == "target_weight"
+    assert r.info["stop_reason"] == "target"
     r = mwt.solve(pts40, "ga", seed=0, popsize=10, generations=10**9, time_limit=0.2)
-    assert r.info["stop"] == "time_limit" and r.valid
+    assert r.info["stop_reason"] == "time_limit" and r.valid
 
 
 def test_progress_callback(pts40: np.ndarray) -> None:

@@ -192,23 +192,45 @@ def test_parts_union_instance_lists_and_collections(tmp_path):
     assert {r.solver for r in plan.runs if r.part == "b"} == {"greedy"}
 
 
-@pytest.mark.parametrize("name", ["dorzan2012", "dorzan2012_smoke", "qin1997", "qin1997_smoke"])
+PAPER_EXPERIMENTS = [
+    "dorzan2012",
+    "dorzan2012_smoke",
+    "dorzan2012_elitist",
+    "dorzan2012_euclidean",
+    "qin1997",
+    "qin1997_smoke",
+]
+
+
+@pytest.mark.parametrize("name", PAPER_EXPERIMENTS)
 def test_paper_experiments_compose_and_plan(tmp_path, name):
     plan = build_plan(compose_study(tmp_path, [f"+experiment={name}"]))
-    assert plan.experiment == name
+    assert plan.experiment == ("dorzan2012" if name == "dorzan2012_elitist" else name)
+    aco = [r for r in plan.runs if r.solver == "aco"]
+    baselines = {s: sum(r.solver == s for r in plan.runs) for s in ("greedy", "delaunay", "exact")}
+    if name.startswith("dorzan2012"):
+        # Every instance gets the three baselines (Table VI and the optimum).
+        assert set(baselines.values()) == {plan.n_instances}
     if name == "dorzan2012":
-        assert len(plan.runs) == 16 * 12 * 30 == 5760
+        assert len(aco) == 16 * 12 * 30 == 5760
         assert {r.weight for r in plan.runs} == {"squared"}
+    if name == "dorzan2012_elitist":
+        # The e sweep adds the six elit = 1 settings per e, on seeds 0-9, to the same study.
+        extra = [r for r in aco if r.params["elitist_weight"] != 1.0]
+        assert len(extra) == 16 * 6 * 3 * 10 and {r.seed for r in extra} == set(range(10))
+        assert len(aco) == 5760 + len(extra)
+    if name == "dorzan2012_euclidean":
+        assert len(aco) == 8 * 12 * 30 and {r.weight for r in plan.runs} == {"euclidean"}
     if name == "dorzan2012_smoke":
-        assert len(plan.runs) == 3 * 8 * 2
-        assert {r.params["cycles"] for r in plan.runs} == {1000}  # the paper's colony
+        assert len(aco) == 3 * 8 * 2
+        assert {r.params["cycles"] for r in aco} == {1000}  # the paper's colony
     if name == "qin1997":
         example3 = [r for r in plan.runs if r.solver == "ga" and r.instance.n == 40]
         assert {r.params["popsize"] for r in example3} == {10, 20, 30, 40, 50, 60, 80}
         assert {r.params["C"] for r in example3} == {0.1, 0.2, 0.3, 0.4, 0.5}
-        # 3 examples x 20 seeds, 3 greedy runs, the sweeps less the default setting
-        # (popsize 50, C 0.4) that the examples part already holds: one run per key.
-        assert len(plan.runs) == 3 * 20 + 3 + 6 * 20 + 4 * 20
+        # 3 examples x 20 seeds, 3 x (greedy, Delaunay, exact), the sweeps less the
+        # default setting (popsize 50, C 0.4) that the examples part already holds.
+        assert len(plan.runs) == 3 * 20 + 3 * 3 + 6 * 20 + 4 * 20
         assert len({r.key for r in plan.runs}) == len(plan.runs)
 
 

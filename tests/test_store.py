@@ -16,6 +16,8 @@ from mwt.store.records import SCHEMA_VERSION, SchemaError, migrate
 KEY_ARGS = dict(
     instance_sha256="ab" * 32, solver="aco", params={"rho": 0.1}, seed=3, weight="squared"
 )
+#: run_key(**KEY_ARGS) as computed by the schema-1 code (commit 64b59d5).
+KEY_V1 = "05517ee1aefc78a0736d6c6cb1f2819a0e102cc99976e5fe4cca14fdfbc9376c"
 
 
 def _record(key: str, status: str = "ok", **extra: object) -> dict:
@@ -46,10 +48,50 @@ def test_run_key_is_deterministic_and_covers_every_field():
         {"seed": 4},
         {"seed": None},
         {"weight": "euclidean"},
-        {"schema": SCHEMA_VERSION + 1},
+        {"key_version": records_mod.KEY_VERSION + 1},
     ]
     keys = {run_key(**{**KEY_ARGS, **c}) for c in changes}
     assert k not in keys and len(keys) == len(changes)
+
+
+def test_run_key_is_pinned_across_record_layouts():
+    # The key of a schema-1 record must survive layout changes (schema 2, ...):
+    # this value was computed by the schema-1 code.
+    assert run_key(**KEY_ARGS) == KEY_V1
+
+
+def test_schema_1_records_migrate_to_the_shared_trace_vocabulary():
+    aco = {
+        **_record("a" * 64, solver="aco", schema=1),
+        "trace": {
+            "best": np.array([3.0, 2.0]),
+            "iteration_best": np.array([3.0, 2.5]),
+            "evaluations": np.array([10, 20]),
+        },
+        "info": {"stop_reason": "cycles", "cycles_done": 2, "best_cycle": 2},
+    }
+    for f in ("solver_version", "git_dirty", "python", "versions"):
+        aco.pop(f)
+    out = migrate(aco)
+    assert out["schema"] == SCHEMA_VERSION and out["solver_version"] is None
+    assert out["trace"]["iteration"].tolist() == [1, 2]
+    assert out["trace"]["best"].tolist() == [3.0, 2.0]
+    assert out["info"] == {"stop_reason": "iterations", "iterations": 2, "best_iteration": 2}
+    ga = {
+        **_record("b" * 64, solver="ga", schema=1),
+        "trace": {
+            "best_weight": np.array([5.0, 4.0, 4.0]),
+            "mean_weight": np.array([6.0, 5, 4]),
+            "worst_weight": np.array([7.0, 6, 4]),
+            "best_fitness": np.array([1.0, 2, 2]),
+        },
+        "info": {"stop": "converged", "generations": 2},
+    }
+    out = migrate(ga)
+    assert out["trace"]["iteration"].tolist() == [0, 1, 2]
+    assert out["trace"]["population_worst"].tolist() == [7.0, 6.0, 4.0]
+    assert "best_fitness" not in out["trace"]
+    assert out["info"] == {"stop_reason": "converged", "iterations": 2}
 
 
 def test_write_is_atomic_and_leaves_no_temp(tmp_path):

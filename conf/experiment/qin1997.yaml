@@ -5,6 +5,7 @@
 # The paper does not publish the 12- and 40-point coordinates: we draw them uniformly in
 # [0,200]^2 (its GT totals, 1814 and 4110, suggest a box of that size). The Levcopoulos
 # set is LEV49, whose GT weight comes closest to the paper's 528.21 (docs/instances.md).
+# Beside the paper's greedy (GT): Delaunay and the certified optimum (exact).
 defaults:
   - override /solver: ga
 
@@ -16,18 +17,19 @@ parts:
   examples:
     instance:
       kind: list
-      items:
+      items: &examples
         - {kind: collection, name: LEV, ids: [LEV49]}
         - {kind: uniform, n: 12, seed: 1997, params: {lo: 0.0, hi: 200.0}}
         - {kind: uniform, n: 40, seed: 1997, params: {lo: 0.0, hi: 200.0}}
   greedy:
-    instance:
-      kind: list
-      items:
-        - {kind: collection, name: LEV, ids: [LEV49]}
-        - {kind: uniform, n: 12, seed: 1997, params: {lo: 0.0, hi: 200.0}}
-        - {kind: uniform, n: 40, seed: 1997, params: {lo: 0.0, hi: 200.0}}
+    instance: {kind: list, items: *examples}
     solver: {name: greedy}
+  delaunay:
+    instance: {kind: list, items: *examples}
+    solver: {name: delaunay}
+  exact:
+    instance: {kind: list, items: *examples}
+    solver: {name: exact}
   popsize:
     instance: {kind: uniform, n: 40, seed: 1997, params: {lo: 0.0, hi: 200.0}}
     grid:

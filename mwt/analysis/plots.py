@@ -74,7 +74,7 @@ def convergence(
     params = setting_columns(ok)
     keys = [
         k
-        for k in ("best_weight", "mean_weight", "worst_weight", "best", "iteration_best")
+        for k in ("best", "iteration_best", "population_mean", "population_worst")
         if k in ok["trace"].iloc[0]
     ]
     groups = list(ok.groupby(["instance_id", *params], sort=True, dropna=False))[:max_panels]

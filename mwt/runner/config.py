@@ -67,6 +67,9 @@ class RunnerConf:
     fsync: bool = False
     #: plan and validate only; print the counts and run nothing
     dry_run: bool = False
+    #: stored runs made by another solver version: error (stop, the default),
+    #: rerun them, or keep them
+    stale: str = "error"
 
 
 @dataclass

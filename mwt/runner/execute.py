@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import os
+import platform
 import socket
 import subprocess
 import time
@@ -16,41 +17,60 @@ import numpy as np
 from mwt.runner.plan import Run
 from mwt.store.records import SCHEMA_VERSION
 
+#: Packages whose versions each record carries (they can change a result or its analysis).
+PACKAGES = ("numpy", "scipy", "pandas", "hydra-core", "optuna")
+
 
 @functools.cache
 def provenance() -> dict[str, Any]:
-    """Package version, git commit and host, computed once per process."""
+    """Package versions, git commit and state, Python and host, computed once per process."""
+    from importlib import metadata
+
     import mwt
 
+    versions = {}
+    for pkg in PACKAGES:
+        try:
+            versions[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            versions[pkg] = None
     return {
         "mwt_version": mwt.__version__,
         "git_commit": git_commit(),
+        "git_dirty": git_dirty(),
+        "python": platform.python_version(),
+        "versions": versions,
         "host": socket.gethostname(),
         "pid": os.getpid(),
     }
 
 
-def git_commit() -> str:
-    """``git rev-parse HEAD`` of the source tree, or ``"unknown"`` outside a repository."""
+def _git(*args: str) -> str | None:
     src = Path(__file__).resolve().parent
     try:
         out = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            cwd=src,
-            capture_output=True,
-            text=True,
-            timeout=10,
-            check=False,
+            ["git", *args], cwd=src, capture_output=True, text=True, timeout=10, check=False
         )
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    sha = out.stdout.strip()
-    return sha if out.returncode == 0 and sha else "unknown"
+        return None
+    return out.stdout if out.returncode == 0 else None
+
+
+def git_dirty() -> bool | None:
+    """Whether tracked files of the source tree differ from HEAD (None outside git)."""
+    out = _git("status", "--porcelain", "--untracked-files=no")
+    return None if out is None else bool(out.strip())
+
+
+def git_commit() -> str:
+    """``git rev-parse HEAD`` of the source tree, or ``"unknown"`` outside a repository."""
+    sha = (_git("rev-parse", "HEAD") or "").strip()
+    return sha or "unknown"
 
 
 def execute(run: Run, experiment: str) -> dict[str, Any]:
     """Run the solver and build the record; a solver error becomes a failed record."""
-    from mwt.solvers import solve
+    from mwt.solvers import get_solver, solve
 
     start = datetime.now(UTC).isoformat(timespec="milliseconds")
     wall0 = time.perf_counter()
@@ -58,6 +78,7 @@ def execute(run: Run, experiment: str) -> dict[str, Any]:
     rec: dict[str, Any] = {
         "schema": SCHEMA_VERSION,
         "key": run.key,
+        "solver_version": get_solver(run.solver).fingerprint,
         "experiment": experiment,
         "part": run.part,
         "status": "failed",

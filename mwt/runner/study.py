@@ -18,7 +18,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from mwt.runner.execute import execute
-from mwt.runner.plan import Plan, Run, build_plan
+from mwt.runner.plan import Plan, PlanError, Run, build_plan
 from mwt.store.files import RunStore, experiments_base
 
 log = logging.getLogger(__name__)
@@ -40,6 +40,7 @@ class Summary:
     seconds: float = 0.0
     failures: list[str] = field(default_factory=list)
     dry_run: bool = False
+    stale: str = ""  # the stale-records line, if stored runs of another version were met
 
     @property
     def ok(self) -> bool:
@@ -51,7 +52,7 @@ class Summary:
             return (
                 f"experiment {self.experiment} (dry run): {self.total} runs{shard}, "
                 f"{self.skipped} already stored, {self.planned - self.skipped} to run; "
-                f"store {self.store}/runs/"
+                f"store {self.store}/runs/" + (f"\n{self.stale}" if self.stale else "")
             )
         taken = f" ({self.taken} of the done runs from other shards)" if self.taken else ""
         lines = [
@@ -66,6 +67,8 @@ class Summary:
             )
             + "))",
         ]
+        if self.stale:
+            lines.append(self.stale)
         lines += [f"  failed: {f}" for f in self.failures[:10]]
         if len(self.failures) > 10:
             lines.append(f"  ... and {len(self.failures) - 10} more failures")
@@ -95,8 +98,66 @@ def check_study(cfg: DictConfig) -> Plan:
     """
     plan = build_plan(cfg)
     plan.shard(int(cfg.runner.shard), int(cfg.runner.shards))
-    RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
+    store = RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
+    policy = stale_policy(cfg.runner)
+    if not cfg.runner.force:
+        stale_runs(plan, store, store.scan()[0], policy)
     return plan
+
+
+#: What to do with stored runs made by another solver version.
+STALE_POLICIES = ("error", "rerun", "keep")
+
+
+def stale_policy(runner: Any) -> str:
+    """``runner.stale``, checked."""
+    policy = str(runner.get("stale", "error"))
+    if policy not in STALE_POLICIES:
+        raise PlanError(f"runner.stale: {policy!r} is not one of {', '.join(STALE_POLICIES)}")
+    return policy
+
+
+class StaleRunsError(PlanError):
+    """Stored runs of another solver version met with ``runner.stale=error``."""
+
+
+def stale_runs(plan: Plan, store: RunStore, ok: set[str], policy: str) -> tuple[set[str], str]:
+    """The stored (ok) runs of ``plan`` whose record has another ``solver_version``.
+
+    Returns the stale keys and a line saying what was found; raises
+    :class:`StaleRunsError` under ``policy == "error"``.
+    """
+    from mwt.solvers import get_solver
+
+    found: dict[str, dict[str, int]] = {}
+    keys: set[str] = set()
+    for run in plan.runs:
+        if run.key not in ok:
+            continue
+        current = get_solver(run.solver).fingerprint
+        stored = store.solver_version(run.key)
+        if stored != current:
+            keys.add(run.key)
+            by = found.setdefault(run.solver, {})
+            by[str(stored or "unversioned")] = by.get(str(stored or "unversioned"), 0) + 1
+    if not keys:
+        return keys, ""
+    parts = []
+    for solver, olds in sorted(found.items()):
+        n = sum(olds.values())
+        was = ", ".join(f"{v}: {c}" for v, c in sorted(olds.items()))
+        parts.append(
+            f"{n} stored runs were made by another version of {solver} ({was}; "
+            f"this code is {get_solver(solver).fingerprint})"
+        )
+    text = "; ".join(parts)
+    if policy == "error":
+        raise StaleRunsError(
+            f"{text}. Rerun them with runner.stale=rerun, keep them with runner.stale=keep "
+            "(the report lists the solver versions of its runs)"
+        )
+    action = "rerunning them" if policy == "rerun" else "keeping them (runner.stale=keep)"
+    return keys, f"stale: {text}; {action}"
 
 
 def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
@@ -111,9 +172,12 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     mine = plan.shard(int(rc.shard), int(rc.shards))
     store = RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
     summary = Summary(plan.experiment, store.root, total=len(plan.runs), planned=len(mine))
+    policy = stale_policy(rc)
     if rc.dry_run:
         summary.dry_run = True
         ok, _ = store.scan()
+        if not rc.force:
+            _, summary.stale = stale_runs(plan, store, ok, policy)
         summary.skipped = sum(r.key in ok for r in mine)
         summary.seconds = time.perf_counter() - t0
         return summary
@@ -122,7 +186,12 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     _save_study_config(cfg, store.root)
     since = time.time()  # a record newer than this was written by this launch
     ok, failed = store.scan()
-    skip = set() if rc.force else (ok if rc.retry_failed else ok | failed)
+    rerun: set[str] = set()
+    if not rc.force:
+        stale, summary.stale = stale_runs(plan, store, ok, policy)
+        if policy == "rerun":
+            rerun = stale
+    skip = set() if rc.force else (ok if rc.retry_failed else ok | failed) - rerun
     shard, shards = int(rc.shard), int(rc.shards)
     desc = plan.experiment if shards == 1 else f"{plan.experiment} [shard {shard}/{shards}]"
     line = shard if shards > 1 and sys.stderr.isatty() else None  # not in a SLURM log
@@ -134,9 +203,10 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
             outcome = "skipped" if run.key in skip else None
             if outcome is None:
                 with store.claim(run.key) as claimed:
-                    if not claimed or _written_since(store, run.key, since, bool(rc.force)):
+                    again = bool(rc.force) or run.key in rerun
+                    if not claimed or _written_since(store, run.key, since, again):
                         outcome = "busy"  # another process has it, or ran it meanwhile
-                    elif not rc.force and store.has(run.key):
+                    elif not again and store.has(run.key):
                         outcome = "skipped"
                     else:
                         _execute_and_store(run, plan.experiment, store, summary, bool(rc.fsync))
@@ -181,7 +251,7 @@ def _written_since(store: RunStore, key: str, since: float, force: bool) -> bool
     """Did another process of this launch store ``key`` (ok, or failed) after ``since``?
 
     Such a run is not rerun: not a failed one (``retry_failed`` is about
-    earlier launches) and not under ``--force``.
+    earlier launches) and not under ``--force`` or as a stale run (``force``).
     """
     paths = [store.path(key, failed=True)] + ([store.path(key)] if force else [])
     for p in paths:

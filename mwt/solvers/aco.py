@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from mwt import _core
+from mwt.solvers import protocol
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -188,19 +189,22 @@ def _run(
             progress_every=int(p.progress_every),
             progress=callback,
         )
+    best = out["best"]
     return {
         "edges": out["edges"],
-        "trace": {
-            "best": out["best"],
-            "iteration_best": out["iteration_best"],
-            "evaluations": out["evaluations"],
-        },
+        "trace": protocol.trace(
+            iteration=np.arange(1, len(best) + 1),
+            evaluations=out["evaluations"],
+            seconds=out["seconds"],
+            best=best,
+            iteration_best=out["iteration_best"],
+        ),
         "evaluations": int(out["n_evaluations"]),
         "info": {
+            "stop_reason": protocol.stop_reason(str(out["stop_reason"])),
+            "iterations": int(out["cycles_done"]),
             "tau0": float(out["tau0"]),
-            "stop_reason": str(out["stop_reason"]),
-            "cycles_done": int(out["cycles_done"]),
-            "best_cycle": int(out["best_cycle"]),
+            "best_iteration": int(out["best_cycle"]),
             "completions": int(out["completions"]),
             "select_point_calls": int(out["select_point_calls"]),
             "n_candidates": int(inst.n_candidates),
@@ -209,4 +213,4 @@ def _run(
     }
 
 
-register(SolverSpec("aco", AcoParams, _run, True, "ACO-MWT ant system (Dorzán et al.)"))
+register(SolverSpec("aco", AcoParams, _run, True, "ACO-MWT ant system (Dorzán et al.)", version=1))

@@ -27,5 +27,11 @@ def _greedy(pts: np.ndarray, weight: str, seed: Any, p: Any, progress: Any) -> d
     return {"edges": _core.greedy(pts)}
 
 
-register(SolverSpec("delaunay", NoParams, _delaunay, False, "Delaunay triangulation (spade)"))
-register(SolverSpec("greedy", NoParams, _greedy, False, "greedy triangulation, shortest first"))
+register(
+    SolverSpec("delaunay", NoParams, _delaunay, False, "Delaunay triangulation (spade)", version=1)
+)
+register(
+    SolverSpec(
+        "greedy", NoParams, _greedy, False, "greedy triangulation, shortest first", version=1
+    )
+)

@@ -74,5 +74,6 @@ register(
         _exact,
         False,
         "exact MWT: diamond test, LMT-skeleton, face DP, branch and bound; with certificate",
+        version=1,
     )
 )

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from mwt import _core
+from mwt.solvers import protocol
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -150,17 +151,31 @@ def run_ga(
             target_weight=p.target_weight,
             progress=callback,
         )
+    t = out["trace"]
     return {
         "edges": out["edges"],
-        "trace": out["trace"],
+        # Row 0 is the initial population (generation 0). With the elitist rule
+        # (section 2.3) the population's best is the best so far.
+        "trace": protocol.trace(
+            iteration=np.arange(len(t["best_weight"])),
+            evaluations=t["evaluations"],
+            seconds=t["seconds"],
+            best=np.minimum.accumulate(t["best_weight"]),
+            population_mean=t["mean_weight"],
+            population_worst=t["worst_weight"],
+            crossovers=t["crossovers"],
+            mutations=t["mutations"],
+        ),
         "evaluations": out["evaluations"],
         "info": {
-            "generations": out["generations"],
-            "stop": out["stop"],
+            "stop_reason": protocol.stop_reason(str(out["stop"])),
+            "iterations": int(out["generations"]),
             "memory_bytes": out["memory_bytes"],
             "core_weight": out["weight"],
         },
     }
 
 
-register(SolverSpec("ga", GaParams, run_ga, True, "GMWT genetic algorithm (Qin, Wang & Gong)"))
+register(
+    SolverSpec("ga", GaParams, run_ga, True, "GMWT genetic algorithm (Qin, Wang & Gong)", version=1)
+)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -22,13 +22,27 @@ Core = Callable[[np.ndarray, str, "int | None", Any, Any], dict[str, Any]]
 
 @dataclass(frozen=True)
 class SolverSpec:
-    """A registered solver: its name, parameter dataclass and core function."""
+    """A registered solver: its name, parameter dataclass and core function.
+
+    ``version`` is the solver's behaviour version: it changes whenever the same
+    parameters and seed can give other output bits (edges, weight, trace).
+    Records carry it as ``solver_version`` (``"aco/1"``) and a resumed study
+    reports stored runs made by another version. ``tests/test_golden.py``
+    pins each solver's output on fixed cases and fails until the version is
+    bumped when they change.
+    """
 
     name: str
     params_type: type
     core: Core
     stochastic: bool
     description: str
+    version: int = field(kw_only=True)
+
+    @property
+    def fingerprint(self) -> str:
+        """``"<name>/<version>"``: what a record's ``solver_version`` holds."""
+        return f"{self.name}/{self.version}"
 
     def make_params(self, **params: Any) -> Any:
         fields = {f.name for f in dataclasses.fields(self.params_type)}

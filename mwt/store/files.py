@@ -25,6 +25,7 @@ import errno
 import fcntl
 import json
 import os
+import re
 import socket
 import warnings
 from collections.abc import Iterator
@@ -42,6 +43,9 @@ OK_SUFFIX = ".json"
 FAILED_SUFFIX = ".failed.json"
 LOCK_SUFFIX = ".lock"
 TMP_SUFFIX = ".tmp"
+
+
+_VERSION_RE = re.compile(rb'"solver_version":(?:null|"([^"]*)")')
 
 
 class StoreError(RuntimeError):
@@ -148,6 +152,27 @@ class RunStore:
                 elif name.endswith(OK_SUFFIX):
                     ok.add(name[: -len(OK_SUFFIX)])
         return ok, failed - ok
+
+    def solver_version(self, key: str) -> str | None:
+        """The ``solver_version`` of the stored ok record ``key`` (None if it has none).
+
+        Reads only the head of the file: the writer puts the field right after
+        the key. Falls back to parsing the whole record.
+        """
+        path = self.path(key)
+        try:
+            with open(path, "rb") as fh:
+                head = fh.read(1024)
+        except OSError:
+            return None
+        m = _VERSION_RE.search(head)
+        if m is not None:
+            return m.group(1).decode() if m.group(1) else None
+        try:
+            rec = self.read(path)
+        except StoreError:
+            return None
+        return rec.get("solver_version")
 
     def has(self, key: str) -> bool:
         return self.path(key).exists()

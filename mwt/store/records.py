@@ -13,8 +13,13 @@ import json
 from collections.abc import Callable
 from typing import Any
 
-#: Version of the record layout written by this package.
-SCHEMA_VERSION = 1
+#: Version of the record layout written by this package. A layout change bumps
+#: it and adds a step to :data:`MIGRATIONS`; it is not part of the run key.
+SCHEMA_VERSION = 2
+
+#: Version of the run identity (what :func:`run_key` hashes). Bumped only when
+#: the meaning of a key's inputs changes, which orphans every stored record.
+KEY_VERSION = 1
 
 #: Fields every current record carries (more may be present).
 REQUIRED_FIELDS = (
@@ -28,6 +33,7 @@ REQUIRED_FIELDS = (
     "instance_sha256",
     "n",
     "solver",
+    "solver_version",
     "params",
     "seed",
     "weight",
@@ -43,6 +49,9 @@ REQUIRED_FIELDS = (
     "info",
     "mwt_version",
     "git_commit",
+    "git_dirty",
+    "python",
+    "versions",
     "host",
     "pid",
     "start_time",
@@ -57,7 +66,24 @@ VOLATILE_FIELDS = (
     "pid",
     "start_time",
     "git_commit",
+    "git_dirty",
+    "python",
+    "versions",
 )
+
+
+#: Trace series that vary between executions of the same run.
+VOLATILE_TRACE = ("seconds",)
+
+
+def stable_view(rec: dict[str, Any]) -> dict[str, Any]:
+    """``rec`` without what varies between two executions of the same run
+    (:data:`VOLATILE_FIELDS`, the experiment name, the trace's seconds)."""
+    out = {k: v for k, v in rec.items() if k not in VOLATILE_FIELDS and k != "experiment"}
+    trace = out.get("trace")
+    if isinstance(trace, dict):
+        out["trace"] = {k: v for k, v in trace.items() if k not in VOLATILE_TRACE}
+    return out
 
 
 class SchemaError(ValueError):
@@ -71,16 +97,19 @@ def run_key(
     params: dict[str, Any],
     seed: int | None,
     weight: str,
-    schema: int = SCHEMA_VERSION,
+    key_version: int = KEY_VERSION,
 ) -> str:
     """The deterministic identity of a run: SHA-256 of its canonical JSON.
 
     It covers the instance's coordinates (sha256), the solver, the fully
-    resolved parameters, the seed, the weight and the record schema version.
-    The experiment name and the launcher are not part of it.
+    resolved parameters, the seed, the weight and :data:`KEY_VERSION` (under
+    the field name ``schema``, which keys of schema-1 records hashed). The
+    experiment name, the launcher, the record layout and the solver's code
+    version are not part of it: records made by another solver version are
+    found by their key and reported on resume (``runner.stale``).
     """
     ident = {
-        "schema": schema,
+        "schema": key_version,
         "instance_sha256": instance_sha256,
         "solver": solver,
         "params": params,
@@ -93,7 +122,60 @@ def run_key(
 
 #: ``MIGRATIONS[v]`` upgrades a record of version ``v`` to ``v + 1``. Schema 1 is the
 #: first; when a field changes, bump :data:`SCHEMA_VERSION` and add the step here.
-MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {}
+def _v1_to_v2(rec: dict[str, Any]) -> dict[str, Any]:
+    """Schema 2: one trace/info vocabulary for every solver (mwt.solvers.protocol),
+    ``solver_version`` and the environment fields.
+
+    Schema-1 records predate solver versions (``solver_version`` None, so a
+    resume reports them as made by another version) and carry no per-iteration
+    ``seconds``; the GA's also no per-generation ``evaluations``.
+    """
+    import numpy as np
+
+    out = dict(rec)
+    trace = dict(rec.get("trace") or {})
+    info = dict(rec.get("info") or {})
+    stops = {"cycles": "iterations", "generations": "iterations", "target_weight": "target"}
+    if rec.get("solver") == "aco" and "best" in trace:
+        n = len(trace["best"])
+        trace = {
+            "iteration": np.arange(1, n + 1),
+            "evaluations": trace.get("evaluations"),
+            "best": trace["best"],
+            "iteration_best": trace.get("iteration_best"),
+        }
+        trace = {k: v for k, v in trace.items() if v is not None}
+        if "cycles_done" in info:
+            info["iterations"] = info.pop("cycles_done")
+        if "best_cycle" in info:
+            info["best_iteration"] = info.pop("best_cycle")
+    elif rec.get("solver") == "ga" and "best_weight" in trace:
+        best = np.asarray(trace["best_weight"], dtype=float)
+        trace = {
+            "iteration": np.arange(len(best)),
+            "best": np.minimum.accumulate(best) if len(best) else best,
+            "population_mean": trace.get("mean_weight"),
+            "population_worst": trace.get("worst_weight"),
+            "crossovers": trace.get("crossovers"),
+            "mutations": trace.get("mutations"),
+        }
+        trace = {k: v for k, v in trace.items() if v is not None}
+        if "generations" in info:
+            info["iterations"] = info.pop("generations")
+        if "stop" in info:
+            info["stop_reason"] = info.pop("stop")
+    if "stop_reason" in info:
+        info["stop_reason"] = stops.get(info["stop_reason"], info["stop_reason"])
+    out["trace"] = trace
+    out["info"] = info
+    out.setdefault("solver_version", None)
+    for f in ("git_dirty", "python", "versions"):
+        out.setdefault(f, None)
+    out["schema"] = 2
+    return out
+
+
+MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _v1_to_v2}
 
 
 def migrate(rec: dict[str, Any], *, where: str = "record") -> dict[str, Any]:

@@ -274,8 +274,14 @@ fn deterministic_per_seed() {
     let c = run(&ps, Weight::Squared, 43, &p, |_, _, _| true).unwrap();
     assert_eq!(a.edges, b.edges);
     assert_eq!(a.weight.to_bits(), b.weight.to_bits());
-    assert_eq!(a.trace, b.trace);
-    assert_ne!(a.trace, c.trace);
+    // Everything but the seconds is deterministic.
+    let timeless = |t: &mwt_core::ga::Trace| {
+        let mut t = t.clone();
+        t.seconds.clear();
+        t
+    };
+    assert_eq!(timeless(&a.trace), timeless(&b.trace));
+    assert_ne!(timeless(&a.trace), timeless(&c.trace));
     assert_eq!(
         a.weight.to_bits(),
         total_weight(ps.points(), &a.edges, Weight::Squared).to_bits()

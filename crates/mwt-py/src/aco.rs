@@ -161,6 +161,7 @@ impl PyAcoInstance {
         d.set_item("best", r.best_trace.into_pyarray(py))?;
         d.set_item("iteration_best", r.iteration_best_trace.into_pyarray(py))?;
         d.set_item("evaluations", r.evaluations_trace.into_pyarray(py))?;
+        d.set_item("seconds", r.seconds_trace.into_pyarray(py))?;
         d.set_item("n_evaluations", r.evaluations)?;
         d.set_item("cycles_done", r.cycles_done)?;
         d.set_item("best_cycle", r.best_cycle)?;

@@ -97,6 +97,8 @@ pub fn ga_solve<'py>(
     trace.set_item("mean_fitness", t.mean_fitness.into_pyarray(py))?;
     trace.set_item("crossovers", t.crossovers.into_pyarray(py))?;
     trace.set_item("mutations", t.mutations.into_pyarray(py))?;
+    trace.set_item("evaluations", t.evaluations.into_pyarray(py))?;
+    trace.set_item("seconds", t.seconds.into_pyarray(py))?;
     let out = PyDict::new(py);
     out.set_item("edges", edges_to_array(py, &r.edges))?;
     out.set_item("weight", r.weight)?;

@@ -92,6 +92,8 @@ pub struct AcoRun {
     pub iteration_best_trace: Vec<f64>,
     /// Solutions evaluated up to the end of each cycle.
     pub evaluations_trace: Vec<u64>,
+    /// Seconds since the run started, at the end of each cycle.
+    pub seconds_trace: Vec<f64>,
     pub evaluations: u64,
     pub cycles_done: usize,
     /// Cycle (1-based) in which the best was found.
@@ -223,14 +225,15 @@ impl AcoInstance {
         progress: &mut dyn FnMut(Progress) -> bool,
     ) -> MwtResult<AcoRun> {
         params.validate()?;
-        let mut colony = Colony::new(self, params, weight, seed);
         let t0 = Instant::now();
+        let mut colony = Colony::new(self, params, weight, seed);
         let mut stop = StopReason::Cycles;
         for cycle in 1..=params.cycles {
             colony.construct_solutions();
             colony.daemon_actions();
             colony.update_statistics(cycle);
             colony.update_trails();
+            colony.seconds_trace.push(t0.elapsed().as_secs_f64());
             let best = colony.best.weight;
             if params.target_weight.is_some_and(|t| best <= t) {
                 stop = StopReason::Target;
@@ -280,6 +283,7 @@ struct Colony<'a> {
     best_trace: Vec<f64>,
     iteration_best_trace: Vec<f64>,
     evaluations_trace: Vec<u64>,
+    seconds_trace: Vec<f64>,
     evaluations: u64,
 }
 
@@ -311,6 +315,7 @@ impl<'a> Colony<'a> {
             best_trace: Vec::with_capacity(params.cycles),
             iteration_best_trace: Vec::with_capacity(params.cycles),
             evaluations_trace: Vec::with_capacity(params.cycles),
+            seconds_trace: Vec::with_capacity(params.cycles),
             evaluations: 0,
         }
     }
@@ -417,6 +422,7 @@ impl<'a> Colony<'a> {
             best_trace: self.best_trace,
             iteration_best_trace: self.iteration_best_trace,
             evaluations_trace: self.evaluations_trace,
+            seconds_trace: self.seconds_trace,
             evaluations: self.evaluations,
             best_cycle: self.best_cycle,
             tau0: self.tau0,

@@ -55,6 +55,10 @@ pub struct Trace {
     pub crossovers: Vec<u64>,
     /// Flips performed by mutation in this generation.
     pub mutations: Vec<u64>,
+    /// Fitness evaluations up to the end of this generation.
+    pub evaluations: Vec<u64>,
+    /// Seconds since the run started, at the end of this generation.
+    pub seconds: Vec<f64>,
 }
 
 /// Why the run stopped.
@@ -161,7 +165,15 @@ fn fittest(pop: &[Individual]) -> usize {
     b
 }
 
-fn record(trace: &mut Trace, pop: &[Individual], total: f64, crossovers: u64, mutations: u64) {
+/// Counters of one generation, for the trace.
+struct Tally {
+    crossovers: u64,
+    mutations: u64,
+    evaluations: u64,
+    seconds: f64,
+}
+
+fn record(trace: &mut Trace, pop: &[Individual], total: f64, t: Tally) {
     let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
     for ind in pop {
         lo = lo.min(ind.weight);
@@ -175,8 +187,10 @@ fn record(trace: &mut Trace, pop: &[Individual], total: f64, crossovers: u64, mu
     trace.best_fitness.push(total - lo);
     trace.worst_fitness.push(total - hi);
     trace.mean_fitness.push(total - mean);
-    trace.crossovers.push(crossovers);
-    trace.mutations.push(mutations);
+    trace.crossovers.push(t.crossovers);
+    trace.mutations.push(t.mutations);
+    trace.evaluations.push(t.evaluations);
+    trace.seconds.push(t.seconds);
 }
 
 /// Reused buffers of the operators.
@@ -310,7 +324,13 @@ pub fn run_observed(
     let mut next: Vec<Individual> = pop.clone();
     let mut evaluations = p.popsize as u64;
     let mut trace = Trace::default();
-    record(&mut trace, &pop[..p.popsize], total, 0, 0);
+    let tally0 = Tally {
+        crossovers: 0,
+        mutations: 0,
+        evaluations,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    record(&mut trace, &pop[..p.popsize], total, tally0);
     observe(0, &pop[..p.popsize], &prob);
 
     let mut weights: Vec<f64> = pop[..p.popsize].iter().map(|i| i.weight).collect();
@@ -359,13 +379,13 @@ pub fn run_observed(
             *wt = ind.weight;
         }
         generation += 1;
-        record(
-            &mut trace,
-            &pop[..p.popsize],
-            total,
-            counts.crossovers,
-            counts.mutations,
-        );
+        let tally = Tally {
+            crossovers: counts.crossovers,
+            mutations: counts.mutations,
+            evaluations,
+            seconds: start.elapsed().as_secs_f64(),
+        };
+        record(&mut trace, &pop[..p.popsize], total, tally);
         observe(generation, &pop[..p.popsize], &prob);
 
         // Termination (§2.6.2) and the optional budgets.

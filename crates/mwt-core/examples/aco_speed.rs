@@ -1,6 +1,6 @@
 //! Quick timing of the ACO pieces: `cargo run --release --example aco_speed -- 160`.
+use mwt_core::aco::crossing::CrossingTable;
 use mwt_core::aco::{AcoInstance, AcoParams, CandidateMode, Criterion};
-use mwt_core::crossing::CrossingTable;
 use mwt_core::{Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

@@ -1,6 +1,7 @@
 //! Phase timings of the foundation algorithms on uniform points:
 //! `cargo run --release --example profile_foundation -- validate 1000000`.
-use mwt_core::{delaunay::delaunay, validate::validate, Point, PointSet};
+use mwt_core::triangulation::{delaunay::delaunay, validate::validate};
+use mwt_core::{Point, PointSet};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
@@ -31,7 +32,7 @@ fn main() {
     );
     if what == "greedy" {
         let (t, c) = (Instant::now(), cpu());
-        let gt = mwt_core::greedy::greedy(&ps);
+        let gt = mwt_core::triangulation::greedy::greedy(&ps);
         eprintln!(
             "greedy wall {:.3} cpu {:.2} edges={}",
             t.elapsed().as_secs_f64(),

@@ -1,6 +1,6 @@
 //! Fixtures shared by the unit tests (compiled only for `cargo test`).
 
-use crate::points::{Edge, Point, PointSet};
+use crate::geometry::points::{Edge, Point, PointSet};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 

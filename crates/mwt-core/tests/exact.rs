@@ -2,9 +2,9 @@
 //! of all triangulations (n <= 10), and structural checks on larger sets.
 
 use mwt_core::exact::{solve_exact, ExactOptions};
-use mwt_core::hull::triangulation_edge_count;
-use mwt_core::predicates::{point_in_segment_interior, segments_conflict};
-use mwt_core::weight::total_weight;
+use mwt_core::geometry::hull::triangulation_edge_count;
+use mwt_core::geometry::predicates::{point_in_segment_interior, segments_conflict};
+use mwt_core::geometry::weight::total_weight;
 use mwt_core::{Edge, Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

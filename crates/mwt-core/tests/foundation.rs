@@ -1,11 +1,11 @@
 //! Property tests of the foundation: validator, Delaunay, greedy
 //! triangulation and the hull filter, on sets not in general position.
 
-use mwt_core::delaunay::delaunay;
-use mwt_core::greedy::{greedy, greedy_bruteforce};
-use mwt_core::hull::hull_of;
-use mwt_core::hull_filter::hull_of_filtered;
-use mwt_core::validate::{validate, Problem};
+use mwt_core::geometry::hull::hull_of;
+use mwt_core::geometry::hull_filter::hull_of_filtered;
+use mwt_core::triangulation::delaunay::delaunay;
+use mwt_core::triangulation::greedy::{greedy, greedy_bruteforce};
+use mwt_core::triangulation::validate::{validate, Problem};
 use mwt_core::{Edge, Point, PointSet};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -67,7 +67,7 @@ fn faces(ps: &PointSet, edges: &[Edge]) -> Vec<[usize; 3]> {
         for &c in &nb[e.a()] {
             if c > e.b() && set.contains(&Edge::new(e.b() as u32, c as u32)) {
                 let (a, b) = (e.a(), e.b());
-                let o = mwt_core::predicates::orient(pts[a], pts[b], pts[c]);
+                let o = mwt_core::geometry::predicates::orient(pts[a], pts[b], pts[c]);
                 let (a, b) = if o == std::cmp::Ordering::Greater {
                     (a, b)
                 } else {
@@ -78,7 +78,7 @@ fn faces(ps: &PointSet, edges: &[Edge]) -> Vec<[usize; 3]> {
                         || r == b
                         || r == c
                         || [(a, b), (b, c), (c, a)].iter().any(|&(s, t)| {
-                            mwt_core::predicates::orient(pts[s], pts[t], pts[r])
+                            mwt_core::geometry::predicates::orient(pts[s], pts[t], pts[r])
                                 == std::cmp::Ordering::Less
                         })
                 });
@@ -109,7 +109,7 @@ proptest! {
         prop_assert!(r.valid, "{:?}", r.problems);
         let pts = ps.points();
         let tris = faces(&ps, &dt);
-        prop_assert_eq!(tris.len(), 2 * pts.len() - 2 - mwt_core::hull::hull_size(&ps));
+        prop_assert_eq!(tris.len(), 2 * pts.len() - 2 - mwt_core::geometry::hull::hull_size(&ps));
         for [a, b, c] in tris {
             for (r, &p) in pts.iter().enumerate() {
                 if r == a || r == b || r == c {
@@ -151,7 +151,7 @@ proptest! {
                 let c = *t.iter().find(|x| !shared.contains(x)).unwrap();
                 let d = *u.iter().find(|x| !shared.contains(x)).unwrap();
                 let (a, b) = (shared[0], shared[1]);
-                let o = |x: usize, y: usize, z: usize| mwt_core::predicates::orient(pts[x], pts[y], pts[z]);
+                let o = |x: usize, y: usize, z: usize| mwt_core::geometry::predicates::orient(pts[x], pts[y], pts[z]);
                 if o(c, d, a) != o(c, d, b) && o(c, d, a) != std::cmp::Ordering::Equal
                     && o(c, d, b) != std::cmp::Ordering::Equal {
                     found = Some((Edge::new(a as u32, b as u32), Edge::new(c as u32, d as u32)));
@@ -180,7 +180,7 @@ proptest! {
         'through: for p in 0..pts.len() {
             for &a in &nb[p] {
                 for &b in &nb[p] {
-                    if a < b && mwt_core::predicates::point_in_segment_interior(pts[a], pts[b], pts[p]) {
+                    if a < b && mwt_core::geometry::predicates::point_in_segment_interior(pts[a], pts[b], pts[p]) {
                         let ab = Edge::new(a as u32, b as u32);
                         let mut es = dt.clone();
                         es.push(ab);

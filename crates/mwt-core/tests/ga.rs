@@ -5,8 +5,8 @@ use mwt_core::ga::encoding::Individual;
 use mwt_core::ga::mutation::try_flip;
 use mwt_core::ga::params::{GaParams, Init, LocalSearch, MutationMode, Selection};
 use mwt_core::ga::{init, run, run_observed, Problem};
-use mwt_core::mesh::HalfEdge;
-use mwt_core::weight::total_weight;
+use mwt_core::geometry::weight::total_weight;
+use mwt_core::triangulation::mesh::HalfEdge;
 use mwt_core::{Edge, Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -32,7 +32,7 @@ fn grid_points(k: usize) -> PointSet {
 
 fn check_individual(ind: &Individual, prob: &Problem) {
     ind.mesh.sanity_check(prob.ps).unwrap();
-    let report = mwt_core::validate::validate(prob.ps, &ind.edges(&prob.pairs));
+    let report = mwt_core::triangulation::validate::validate(prob.ps, &ind.edges(&prob.pairs));
     assert!(report.valid, "{:?}", report.problems);
     assert!(ind.is_consistent(&prob.pairs), "bits and mesh disagree");
     let canon = total_weight(prob.ps.points(), &ind.edges(&prob.pairs), Weight::Euclidean);
@@ -137,7 +137,7 @@ fn crossover_properties(
         assert_eq!(edge_set(cb, &prob), expect_b);
         for c in [&c1, &c2] {
             c.mesh.sanity_check(ps).unwrap();
-            assert!(mwt_core::validate::validate(ps, &c.edges(&prob.pairs)).valid);
+            assert!(mwt_core::triangulation::validate::validate(ps, &c.edges(&prob.pairs)).valid);
             assert!(c.is_consistent(&prob.pairs));
             assert_eq!(c.fixed, prob.lengths.fixed_weight(&c.bits));
         }
@@ -158,9 +158,11 @@ fn crossover_random_insertion_parents() {
 #[test]
 fn crossover_similar_parents_and_collinear_points() {
     for (ps, seed) in [(random_points(60, 11), 1u64), (grid_points(7), 2)] {
-        let base =
-            mwt_core::mesh::Mesh::from_edges(&ps, &mwt_core::delaunay::delaunay(&ps).unwrap())
-                .unwrap();
+        let base = mwt_core::triangulation::mesh::Mesh::from_edges(
+            &ps,
+            &mwt_core::triangulation::delaunay::delaunay(&ps).unwrap(),
+        )
+        .unwrap();
         crossover_properties(&ps, seed, |prob, rng| {
             let mut m = base.clone();
             init::random_flips(&mut m, prob.ps.points(), 15, rng);

@@ -178,5 +178,5 @@ pub fn crossing_table_bytes(n: usize) -> PyResult<usize> {
     if n < 3 {
         return Err(PyValueError::new_err(format!("n must be >= 3, got {n}")));
     }
-    Ok(mwt_core::crossing::CrossingTable::bytes_for(n))
+    Ok(mwt_core::aco::crossing::CrossingTable::bytes_for(n))
 }

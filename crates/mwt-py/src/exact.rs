@@ -15,7 +15,7 @@ pub fn diamond_candidates<'py>(
     points: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<i32>>> {
     let ps = points_from_array(&points)?;
-    let es = py.detach(|| mwt_core::diamond::diamond_candidates(&ps));
+    let es = py.detach(|| mwt_core::exact::diamond::diamond_candidates(&ps));
     Ok(edges_to_array(py, &es))
 }
 

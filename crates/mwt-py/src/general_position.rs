@@ -1,8 +1,9 @@
-//! Bindings of `mwt_core::general_position`: the collinear-triple check and
+//! Bindings of `mwt_core::geometry::general_position`: the collinear-triple check and
 //! the generators' rejection filter.
 
 use crate::convert::to_py_err;
-use mwt_core::{general_position, Point};
+use mwt_core::geometry::general_position;
+use mwt_core::Point;
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

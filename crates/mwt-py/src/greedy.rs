@@ -13,6 +13,6 @@ pub fn greedy<'py>(
     points: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<i32>>> {
     let ps = points_from_array(&points)?;
-    let es = py.detach(|| mwt_core::greedy::greedy(&ps));
+    let es = py.detach(|| mwt_core::triangulation::greedy::greedy(&ps));
     Ok(edges_to_array(py, &es))
 }

@@ -10,7 +10,8 @@ mod greedy;
 mod validate;
 
 use convert::{edges_from_array, edges_to_array, points_from_array, to_py_err};
-use mwt_core::{hull, weight, PointSet, Weight};
+use mwt_core::geometry::{hull, weight};
+use mwt_core::{PointSet, Weight};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
@@ -50,7 +51,7 @@ fn delaunay<'py>(
 ) -> PyResult<Bound<'py, PyArray2<i32>>> {
     let ps: PointSet = points_from_array(&points)?;
     let es = py
-        .detach(|| mwt_core::delaunay::delaunay(&ps))
+        .detach(|| mwt_core::triangulation::delaunay::delaunay(&ps))
         .map_err(to_py_err)?;
     Ok(edges_to_array(py, &es))
 }

@@ -17,7 +17,7 @@ pub fn validate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let ps = points_from_array(&points)?;
     let es = edges_from_array(&edges, ps.len())?;
-    let rep = py.detach(|| mwt_core::validate::validate(&ps, &es));
+    let rep = py.detach(|| mwt_core::triangulation::validate::validate(&ps, &es));
     let d = PyDict::new(py);
     d.set_item("valid", rep.valid)?;
     d.set_item("n_points", rep.n_points)?;

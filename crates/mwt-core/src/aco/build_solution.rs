@@ -15,7 +15,7 @@ use super::candidates::CandidateGraph;
 use super::completion::complete_with_cdt;
 use super::params::Criterion;
 use super::select_point::select_point;
-use crate::points::{Edge, PointSet};
+use crate::geometry::points::{Edge, PointSet};
 use rand::Rng;
 use rand_pcg::Pcg64;
 
@@ -311,19 +311,22 @@ pub fn build_solution_into(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::predicates::segments_conflict;
+    use crate::geometry::predicates::segments_conflict;
     use rand::SeedableRng;
 
     pub(crate) fn assert_triangulation(ps: &PointSet, edges: &[Edge]) {
         let pts = ps.points();
-        assert_eq!(edges.len(), crate::hull::triangulation_edge_count(ps));
+        assert_eq!(
+            edges.len(),
+            crate::geometry::hull::triangulation_edge_count(ps)
+        );
         let mut s = edges.to_vec();
         s.sort_unstable();
         s.dedup();
         assert_eq!(s.len(), edges.len(), "duplicate edges");
         for (k, e) in edges.iter().enumerate() {
             for r in 0..ps.len() {
-                assert!(!crate::predicates::point_in_segment_interior(
+                assert!(!crate::geometry::predicates::point_in_segment_interior(
                     pts[e.a()],
                     pts[e.b()],
                     pts[r]

@@ -16,15 +16,15 @@
 //!   may end with faces its candidates cannot triangulate; it is then
 //!   completed by a constrained Delaunay triangulation (see `build_solution`).
 
-use crate::crossing::CrossingTable;
-use crate::delaunay::delaunay;
+use crate::aco::crossing::CrossingTable;
+use crate::aco::rng_graph::relative_neighbourhood_graph;
 use crate::error::MwtResult;
-use crate::hull::triangulation_edge_count;
-use crate::incidence::Incidence;
-use crate::neighbour_grid::PointGrid;
-use crate::points::{BBox, Edge, Point, PointSet};
-use crate::predicates::{point_in_segment_interior, segments_conflict};
-use crate::rng_graph::relative_neighbourhood_graph;
+use crate::geometry::hull::triangulation_edge_count;
+use crate::geometry::points::{BBox, Edge, Point, PointSet};
+use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+use crate::index::neighbour_grid::PointGrid;
+use crate::triangulation::delaunay::delaunay;
+use crate::triangulation::incidence::Incidence;
 use std::collections::HashMap;
 
 /// Start edges, candidate edges, conflicts and incidences of one instance.
@@ -144,10 +144,10 @@ impl CandidateGraph {
         Self::from_pool(ps, pool)
     }
 
-    /// The edges passing the diamond test (`crate::diamond`, a necessary
+    /// The edges passing the diamond test (`crate::exact::diamond`, a necessary
     /// condition for the Euclidean MWT) plus the Delaunay edges.
     pub fn diamond(ps: &PointSet) -> MwtResult<Self> {
-        let mut pool = crate::diamond::diamond_candidates(ps);
+        let mut pool = crate::exact::diamond::diamond_candidates(ps);
         pool.extend(delaunay(ps)?);
         Self::from_pool(ps, pool)
     }

@@ -3,7 +3,7 @@
 //! with the partial solution's edges as constraints contains them all and
 //! triangulates the remaining faces.
 
-use crate::points::{Edge, PointSet};
+use crate::geometry::points::{Edge, PointSet};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 use std::collections::HashSet;
 

@@ -18,14 +18,16 @@
 pub mod build_solution;
 pub mod candidates;
 pub mod completion;
+pub mod crossing;
 pub mod params;
 pub mod pheromone;
+pub mod rng_graph;
 pub mod select_point;
 
 use crate::error::MwtResult;
-use crate::local_search::flip_descent;
-use crate::points::{Edge, PointSet};
-use crate::weight::{total_weight, Neumaier, Weight};
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::{total_weight, Neumaier, Weight};
+use crate::triangulation::flips::flip_descent;
 use build_solution::{
     build_solution, build_solution_into, AntSolution, AntState, BuildStats, Construction,
 };

@@ -7,8 +7,8 @@
 //! normalised eta^beta stays <= 1 (no overflow for large coordinates).
 
 use super::params::Heuristic;
-use crate::points::{Edge, Point};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::weight::Weight;
 
 /// Trails and choice info over the candidate edges.
 #[derive(Debug, Clone)]

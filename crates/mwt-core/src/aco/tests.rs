@@ -1,13 +1,16 @@
 //! Tests of the main loop (Algorithm 1).
 
 use super::*;
-use crate::predicates::{point_in_segment_interior, segments_conflict};
+use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
 
 use crate::test_support::uniform;
 
 fn assert_triangulation(ps: &PointSet, edges: &[Edge]) {
     let pts = ps.points();
-    assert_eq!(edges.len(), crate::hull::triangulation_edge_count(ps));
+    assert_eq!(
+        edges.len(),
+        crate::geometry::hull::triangulation_edge_count(ps)
+    );
     for (k, e) in edges.iter().enumerate() {
         assert!((0..ps.len()).all(|r| !point_in_segment_interior(pts[e.a()], pts[e.b()], pts[r])));
         for f in &edges[k + 1..] {

@@ -2,18 +2,18 @@
 //! triangulation.
 //!
 //! - Euclidean weight: the diamond test (Drysdale, McElfresh & Snoeyink,
-//!   base angle pi/4.6), see [`crate::diamond`].
+//!   base angle pi/4.6), see [`crate::exact::diamond`].
 //! - Squared weight: no diamond-type filter is proven, so all pairs, without
 //!   the pairs whose segment passes through a third point (no triangulation
 //!   contains those). Quadratic in memory, hence the limit
 //!   [`MAX_ALL_PAIRS_N`].
 
-use crate::diamond::diamond_candidates;
 use crate::error::{MwtError, MwtResult};
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, PointSet};
-use crate::predicates::point_in_segment_interior;
-use crate::weight::Weight;
+use crate::exact::diamond::diamond_candidates;
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::predicates::point_in_segment_interior;
+use crate::geometry::weight::Weight;
+use crate::index::range_grid::PointGrid;
 
 /// Largest n for the all-pairs candidate set (squared weight): n(n-1)/2
 /// edges and the empty triangles on them.

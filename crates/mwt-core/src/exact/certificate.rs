@@ -7,8 +7,8 @@
 //! smallest bound over the branches left open, and `gap` is
 //! (weight - lower_bound) / weight.
 
-use crate::points::{Edge, Point};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::weight::Weight;
 
 #[derive(Debug, Clone, Default)]
 pub struct Certificate {
@@ -42,7 +42,7 @@ pub fn check_triangulation(
     pts: &[Point],
     edges: &[Edge],
     expected: usize,
-    grid: &crate::point_grid::PointGrid,
+    grid: &crate::index::range_grid::PointGrid,
 ) -> Result<(), String> {
     if edges.len() != expected {
         return Err(format!(
@@ -63,6 +63,6 @@ pub fn check_triangulation(
 
 /// Does `weight` stay within rounding of (or below) a reference triangulation's weight?
 pub fn not_above(weight: f64, reference_edges: &[Edge], pts: &[Point], w: Weight) -> bool {
-    let r = crate::weight::total_weight(pts, reference_edges, w);
+    let r = crate::geometry::weight::total_weight(pts, reference_edges, w);
     weight <= r * (1.0 + 1e-12)
 }

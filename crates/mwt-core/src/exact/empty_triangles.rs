@@ -5,9 +5,9 @@
 //! (orientation predicates) on the points of the grid cells under its box.
 
 use super::graph::CandidateGraph;
-use crate::point_grid::PointGrid;
-use crate::points::Point;
-use crate::predicates::orient;
+use crate::geometry::points::Point;
+use crate::geometry::predicates::orient;
+use crate::index::range_grid::PointGrid;
 use std::cmp::Ordering;
 
 #[derive(Debug, Clone)]

@@ -10,9 +10,9 @@
 //! A face is *simple* if it has one boundary walk and no isolated point; it
 //! may still be weakly simple (a vertex visited twice, a dangling edge).
 
-use crate::incidence::Incidence;
-use crate::points::{Edge, Point};
-use crate::predicates::orient;
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::predicates::orient;
+use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 
 /// One face of the skeleton (never the unbounded one).

@@ -1,8 +1,8 @@
 //! The candidate graph: edges by id, adjacency in compressed-row form sorted
 //! by neighbour index (edge-id lookup by binary search).
 
-use crate::incidence::Incidence;
-use crate::points::Edge;
+use crate::geometry::points::Edge;
+use crate::triangulation::incidence::Incidence;
 
 #[derive(Debug, Clone)]
 pub struct CandidateGraph {

@@ -18,9 +18,9 @@
 use super::faces::{corner_of, Face};
 use super::polygon_dp::triangulate_walk;
 use super::precise::{weight_dd, Dd};
-use crate::points::{Edge, Point};
-use crate::predicates::{segment_relation, SegmentRelation};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::predicates::{segment_relation, SegmentRelation};
+use crate::geometry::weight::Weight;
 use std::cmp::Ordering;
 use std::time::Instant;
 

@@ -18,9 +18,9 @@
 
 use super::empty_triangles::EmptyTriangles;
 use super::graph::CandidateGraph;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, Point};
-use crate::predicates::{orient, segment_relation, SegmentRelation};
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
+use crate::index::range_grid::PointGrid;
 use std::cmp::Ordering;
 
 /// State of the candidate edges after the elimination loop.

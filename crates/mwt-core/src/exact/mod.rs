@@ -13,6 +13,7 @@
 
 pub mod candidates;
 pub mod certificate;
+pub mod diamond;
 pub mod empty_triangles;
 pub mod faces;
 pub mod graph;
@@ -22,10 +23,10 @@ pub mod polygon_dp;
 pub mod precise;
 
 use crate::error::{MwtError, MwtResult};
-use crate::hull::convex_hull;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, PointSet};
-use crate::weight::{total_weight, Weight};
+use crate::geometry::hull::convex_hull;
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::{total_weight, Weight};
+use crate::index::range_grid::PointGrid;
 use candidates::{candidate_edges, CandidateMode};
 pub use certificate::Certificate;
 use precise::{weight_dd, Dd};

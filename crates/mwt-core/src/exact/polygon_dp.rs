@@ -13,9 +13,9 @@
 
 use super::faces::corner_of;
 use super::precise::{weight_dd, Dd};
-use crate::points::{Edge, Point};
-use crate::predicates::orient;
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::predicates::orient;
+use crate::geometry::weight::Weight;
 use std::cmp::Ordering;
 
 /// The optimal diagonals of the face bounded by `walk` (ccw, face on the

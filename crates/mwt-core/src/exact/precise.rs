@@ -5,8 +5,8 @@
 //! resolution of an f64 total. Two values closer than [`TIE_REL`] (relative)
 //! count as equal and the caller breaks the tie by a canonical order.
 
-use crate::points::Point;
-use crate::weight::Weight;
+use crate::geometry::points::Point;
+use crate::geometry::weight::Weight;
 use std::cmp::Ordering;
 
 /// A double-double number `hi + lo` with |lo| <= ulp(hi) / 2.

@@ -24,7 +24,7 @@
 
 use super::encoding::{Individual, PairIndex};
 use super::fitness::Lengths;
-use crate::mesh::{FaceId, HalfEdge, Mesh};
+use crate::triangulation::mesh::{FaceId, HalfEdge, Mesh};
 
 /// What a crossover attempt did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

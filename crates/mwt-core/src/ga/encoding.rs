@@ -4,12 +4,12 @@
 //!
 //! Pairs are numbered row by row, (0,1), (0,2), ..., (1,2), ...: the bit
 //! order is the lexicographic edge order, so summing the lengths of the set
-//! bits in order is exactly [`crate::weight::total_weight`]'s canonical sum.
+//! bits in order is exactly [`crate::geometry::weight::total_weight`]'s canonical sum.
 //! (The paper's lower-triangular matrix holds the same bits.)
 
 use super::fitness::Lengths;
-use crate::mesh::Mesh;
-use crate::points::Edge;
+use crate::geometry::points::Edge;
+use crate::triangulation::mesh::Mesh;
 
 /// Numbering of the n(n-1)/2 unordered pairs and its inverse.
 #[derive(Debug, Clone)]

@@ -12,13 +12,13 @@
 //! re-summation per offspring. Each length is rounded once to 2^-s of the
 //! longest total (a relative resolution below 2^-100). The f64 weight
 //! reported in the trace is the integer converted back (within an ulp or so
-//! of [`crate::weight::total_weight`]; the final result is re-summed
+//! of [`crate::geometry::weight::total_weight`]; the final result is re-summed
 //! canonically). Since f carries the large constant total, the operators
 //! work on weights: (f_max - f) / (f_max - f_min) = (w - w_min) / (w_max - w_min).
 
 use super::encoding::{EdgeBits, PairIndex};
-use crate::points::Point;
-use crate::weight::{Neumaier, Weight};
+use crate::geometry::points::Point;
+use crate::geometry::weight::{Neumaier, Weight};
 
 /// Per-pair segment weights and their total.
 #[derive(Debug, Clone)]
@@ -125,7 +125,7 @@ impl Lengths {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::points::Point;
+    use crate::geometry::points::Point;
 
     #[test]
     fn fixed_point_is_exact_and_close() {

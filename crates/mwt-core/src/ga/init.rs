@@ -9,9 +9,9 @@
 //! - [`random_flips`] of a base triangulation (Delaunay or greedy): a random
 //!   walk on the flip graph.
 
-use crate::mesh::{HalfEdge, Mesh};
-use crate::points::Point;
-use crate::predicates::orient;
+use crate::geometry::points::Point;
+use crate::geometry::predicates::orient;
+use crate::triangulation::mesh::{HalfEdge, Mesh};
 use rand::seq::SliceRandom;
 use rand::Rng;
 use rand_pcg::Pcg64;
@@ -219,7 +219,7 @@ pub fn random_flips(m: &mut Mesh, pts: &[Point], flips: usize, rng: &mut Pcg64) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::points::PointSet;
+    use crate::geometry::points::PointSet;
     use rand::SeedableRng;
 
     #[test]

@@ -26,10 +26,10 @@ pub mod params;
 pub mod selection;
 
 use crate::error::MwtResult;
-use crate::local_search::{flip_descent_mesh, FlipScratch};
-use crate::mesh::Mesh;
-use crate::points::{Edge, PointSet};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::Weight;
+use crate::triangulation::flips::{flip_descent_mesh, FlipScratch};
+use crate::triangulation::mesh::Mesh;
 use adaptive::adaptive_probability;
 use crossover::{polygon_crossover, CrossoverOutcome, CrossoverScratch};
 use encoding::{Individual, PairIndex};
@@ -128,8 +128,8 @@ pub fn initial_population(
     let pts = prob.ps.points();
     let base = match p.init {
         Init::RandomInsertion => None,
-        Init::DelaunayFlips => Some(crate::delaunay::delaunay(prob.ps)?),
-        Init::GreedyNoise => Some(crate::greedy::greedy(prob.ps)),
+        Init::DelaunayFlips => Some(crate::triangulation::delaunay::delaunay(prob.ps)?),
+        Init::GreedyNoise => Some(crate::triangulation::greedy::greedy(prob.ps)),
     };
     let base = base
         .map(|es| Mesh::from_edges(prob.ps, es.as_slice()))
@@ -183,7 +183,7 @@ fn record(trace: &mut Trace, pop: &[Individual], total: f64, crossovers: u64, mu
 struct Operators {
     crossover: CrossoverScratch,
     flips: FlipScratch,
-    chosen: Vec<(crate::mesh::HalfEdge, Edge)>,
+    chosen: Vec<(crate::triangulation::mesh::HalfEdge, Edge)>,
 }
 
 /// Operations performed in one generation.

@@ -14,8 +14,8 @@
 use super::encoding::{Individual, PairIndex};
 use super::fitness::Lengths;
 use super::params::MutationMode;
-use crate::mesh::HalfEdge;
-use crate::points::{Edge, Point};
+use crate::geometry::points::{Edge, Point};
+use crate::triangulation::mesh::HalfEdge;
 use rand::Rng;
 use rand_pcg::Pcg64;
 
@@ -126,7 +126,7 @@ pub fn mutate(
 mod tests {
     use super::*;
     use crate::ga::Problem;
-    use crate::points::PointSet;
+    use crate::geometry::points::PointSet;
     use rand::SeedableRng;
 
     #[test]
@@ -136,7 +136,7 @@ mod tests {
             .map(|_| Point::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)))
             .collect();
         let ps = PointSet::new(pts).unwrap();
-        let prob = Problem::new(&ps, crate::weight::Weight::Euclidean);
+        let prob = Problem::new(&ps, crate::geometry::weight::Weight::Euclidean);
         let mut ind = prob.individual(super::super::init::random_insertion(ps.points(), &mut rng));
         // p = 0 flips nothing; p = 1 chooses every interior edge once.
         let mut chosen = Vec::new();

@@ -48,7 +48,7 @@ pub enum MutationMode {
 pub enum LocalSearch {
     #[default]
     None,
-    /// Flip descent ([`crate::local_search`]) after mutation.
+    /// Flip descent ([`crate::triangulation::flips`]) after mutation.
     Flip,
 }
 

@@ -1,5 +1,5 @@
 //! Convex hull for large sets: Akl and Toussaint's throw-away heuristic in
-//! front of the monotone chain of [`crate::hull::hull_of`].
+//! front of the monotone chain of [`crate::geometry::hull::hull_of`].
 //!
 //! S. G. Akl and G. T. Toussaint, "A fast convex hull algorithm",
 //! Information Processing Letters 7(5), 1978: every point strictly inside
@@ -7,9 +7,9 @@
 //! hull, so it can be dropped before sorting. For uniform points almost all
 //! are dropped with four exact `orient` tests each.
 
-use crate::hull::hull_of;
-use crate::points::Point;
-use crate::predicates::orient;
+use crate::geometry::hull::hull_of;
+use crate::geometry::points::Point;
+use crate::geometry::predicates::orient;
 use std::cmp::Ordering;
 
 /// Exactly the list of [`hull_of`] (all boundary points, collinear ones

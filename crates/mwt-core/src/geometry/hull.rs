@@ -2,8 +2,8 @@
 //! collinear points on the hull boundary: they are hull vertices of every
 //! triangulation, and they count in h for the edge count 3n - 3 - h.
 
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::orient;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::orient;
 use std::cmp::Ordering;
 
 /// Indices of all points on the hull boundary, counter-clockwise, starting
@@ -83,10 +83,14 @@ pub fn triangulation_edge_count(ps: &PointSet) -> usize {
 pub fn hull_area2(ps: &PointSet) -> f64 {
     let h = convex_hull(ps);
     let pts = ps.points();
-    let mut acc = crate::weight::Neumaier::default();
+    let mut acc = crate::geometry::weight::Neumaier::default();
     let o = pts[h[0]];
     for w in 1..h.len().saturating_sub(1) {
-        acc.add(crate::predicates::orient_value(o, pts[h[w]], pts[h[w + 1]]));
+        acc.add(crate::geometry::predicates::orient_value(
+            o,
+            pts[h[w]],
+            pts[h[w + 1]],
+        ));
     }
     acc.sum()
 }

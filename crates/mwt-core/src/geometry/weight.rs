@@ -6,7 +6,7 @@
 //! match; see docs/interpretation.md).
 
 use crate::error::{MwtError, MwtResult};
-use crate::points::{Edge, Point};
+use crate::geometry::points::{Edge, Point};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Weight {

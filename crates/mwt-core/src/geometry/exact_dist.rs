@@ -12,7 +12,7 @@
 //! is still correct whenever the rounded values differ by more than their
 //! error bound).
 
-use crate::points::Point;
+use crate::geometry::points::Point;
 use std::cmp::Ordering;
 
 /// Relative error bound of the rounded `dx*dx + dy*dy`: at most

@@ -1,7 +1,7 @@
 //! A uniform point grid (about one point per cell) with box and k-nearest
 //! queries, for the RNG's lune test and the ACO's `local` candidate set.
 
-use crate::points::{BBox, Point};
+use crate::geometry::points::{BBox, Point};
 
 /// A uniform grid of point indices for range queries.
 pub struct PointGrid {

@@ -1,7 +1,7 @@
 //! Points and validated point sets.
 
 use crate::error::{MwtError, MwtResult};
-use crate::predicates::orient;
+use crate::geometry::predicates::orient;
 use std::cmp::Ordering;
 
 /// A point in the plane.

@@ -3,7 +3,7 @@
 //! triangulates them as the hull boundary.
 
 use crate::error::{MwtError, MwtResult};
-use crate::points::{Edge, PointSet};
+use crate::geometry::points::{Edge, PointSet};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 /// Edges of the Delaunay triangulation of `ps`, sorted by index pair.

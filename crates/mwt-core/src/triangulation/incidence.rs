@@ -1,7 +1,7 @@
 //! The edges at each vertex, in compressed-row form: the adjacency that the
 //! validator, the mesh, the face tracer and the candidate graphs start from.
 
-use crate::points::Edge;
+use crate::geometry::points::Edge;
 
 /// Row `v` (`adj[start[v]..start[v + 1]]`) lists the edges at vertex `v` as
 /// `(neighbour, edge index)`, in the order of the edge list.

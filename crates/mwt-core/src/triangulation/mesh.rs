@@ -6,7 +6,7 @@
 //! only `origin` and `twin` are stored. A hull half-edge (interior on its
 //! left, the outside on its right) has no twin ([`HalfEdge::NONE`]); there is
 //! no explicit outer face. Every orientation test is exact
-//! ([`crate::predicates::orient`]).
+//! ([`crate::geometry::predicates::orient`]).
 //!
 //! Operations the GA and the local search need: O(1) [`Mesh::is_flippable`]
 //! and [`Mesh::flip`] (a diagonal flip keeps the two triangle slots and puts
@@ -15,10 +15,10 @@
 //! [`Mesh::sanity_check`].
 
 use crate::error::{MwtError, MwtResult};
-use crate::hull::convex_hull;
-use crate::incidence::Incidence;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::orient;
+use crate::geometry::hull::convex_hull;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::orient;
+use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 
 /// Index of a half-edge: `3 * triangle + corner`.
@@ -105,7 +105,7 @@ impl Mesh {
     /// Checks what the structure needs: indices in range, no self-loop or
     /// duplicate, the count 3n-3-h, every bounded face a strictly
     /// counter-clockwise triangle and the outer face the convex hull. Use
-    /// `crate::validate` for the full independent check.
+    /// `crate::triangulation::validate` for the full independent check.
     pub fn from_edges(ps: &PointSet, edges: &[Edge]) -> MwtResult<Mesh> {
         let pts = ps.points();
         let n = pts.len();
@@ -570,8 +570,8 @@ impl Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::delaunay::delaunay;
     use crate::test_support::{lattice, uniform};
+    use crate::triangulation::delaunay::delaunay;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 

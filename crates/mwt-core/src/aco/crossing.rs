@@ -14,8 +14,8 @@
 //! every triple. Degenerate contacts (an endpoint in the other segment's
 //! interior) are added from the per-point lists of segments through it.
 
-use crate::points::{Edge, PointSet};
-use crate::predicates::{orient, point_in_segment_interior};
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::predicates::{orient, point_in_segment_interior};
 use std::cmp::Ordering;
 
 /// Dense id of the pair (a, b), a < b < n, in row-major upper-triangle order
@@ -248,8 +248,8 @@ impl CrossingTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::points::Point;
-    use crate::predicates::segments_conflict;
+    use crate::geometry::points::Point;
+    use crate::geometry::predicates::segments_conflict;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 

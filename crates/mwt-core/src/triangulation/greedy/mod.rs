@@ -1,10 +1,10 @@
 //! Greedy triangulation (GT): consider the point pairs shortest first and
 //! keep a pair if it conflicts with no pair kept so far (a proper crossing,
 //! or one segment touching or overlapping the other, see
-//! [`crate::predicates::segments_conflict`]).
+//! [`crate::geometry::predicates::segments_conflict`]).
 //!
 //! **Order and ties.** Pairs are ordered by exact squared length
-//! ([`crate::exact_dist::cmp_dist2`]), then by index pair (a, b), a < b,
+//! ([`crate::geometry::exact_dist::cmp_dist2`]), then by index pair (a, b), a < b,
 //! lexicographically. This order is a total order, so the GT is unique.
 //!
 //! [`greedy_bruteforce`] is the definition, in O(n^3): all pairs sorted,
@@ -46,17 +46,19 @@
 //! * It stops when 3n - 3 - h edges are kept (every triangulation has that
 //!   many, and the GT is one).
 //! * Engineering: the queue is a monotone bucket queue
-//!   ([`crate::bucket_queue`]); pairs at an endpoint already found enclosed
+//!   ([`crate::triangulation::greedy::bucket_queue`]); pairs at an endpoint already found enclosed
 //!   are not pushed; points are relabelled in grid-cell order for memory
 //!   locality (ties are still broken by the original labels).
 
-use crate::bucket_queue::BucketQueue;
-use crate::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
-use crate::grid::Grid;
-use crate::hull_filter::hull_of_filtered;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::{orient, point_in_segment_interior, segments_conflict};
-use crate::validate::cmp_angle;
+pub mod bucket_queue;
+
+use crate::geometry::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
+use crate::geometry::hull_filter::hull_of_filtered;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::{orient, point_in_segment_interior, segments_conflict};
+use crate::index::segment_grid::Grid;
+use crate::triangulation::greedy::bucket_queue::BucketQueue;
+use crate::triangulation::validate::cmp_angle;
 use std::cmp::Ordering;
 
 /// Exact GT order of pairs (a < b in each): squared length, then (a, b).
@@ -501,7 +503,7 @@ pub fn greedy(ps: &PointSet) -> Vec<Edge> {
 mod tests {
     use super::*;
     use crate::test_support::uniform;
-    use crate::validate::validate;
+    use crate::triangulation::validate::validate;
 
     #[test]
     fn matches_bruteforce_on_uniform_and_grid() {

@@ -2,7 +2,7 @@
 //! range queries on near-uniform inputs: the diamond test, the empty-triangle
 //! test and segment crossing queries of the exact solver.
 
-use crate::points::{BBox, Point};
+use crate::geometry::points::{BBox, Point};
 
 /// Points bucketed into `nx * ny` rectangular cells covering their bounding box.
 #[derive(Debug, Clone)]

@@ -10,8 +10,8 @@
 //! sort per point: O(m log m) per point, O(n^2 log n) for a whole set.
 
 use crate::error::{MwtError, MwtResult};
-use crate::points::{first_duplicate, Point};
-use crate::predicates::orient;
+use crate::geometry::points::{first_duplicate, Point};
+use crate::geometry::predicates::orient;
 use std::cmp::Ordering;
 use std::collections::HashSet;
 

@@ -23,10 +23,10 @@
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
-use crate::hull::hull_edges;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::point_in_segment_interior;
+use crate::geometry::hull::hull_edges;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::point_in_segment_interior;
+use crate::index::range_grid::PointGrid;
 use std::f64::consts::PI;
 
 /// Base angle of the diamond test (Drysdale, McElfresh & Snoeyink): pi/4.6.

@@ -21,11 +21,11 @@
 //! tests) and [`relative_neighbourhood_graph`] (Delaunay edges filtered by a
 //! uniform-grid lune query, about O(n log n) on uniform inputs).
 
-use crate::delaunay::delaunay;
 use crate::error::MwtResult;
-use crate::neighbour_grid::PointGrid;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::point_in_segment_interior;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::point_in_segment_interior;
+use crate::index::neighbour_grid::PointGrid;
+use crate::triangulation::delaunay::delaunay;
 
 /// Is r strictly inside the lune of p and q (squared distances, f64)?
 #[inline]

@@ -3,7 +3,7 @@
 //! [`validate`] decides whether an edge list is a triangulation of a point
 //! set (of its convex hull, every point a vertex) without trusting whoever
 //! produced it. Every geometric decision is an exact predicate: Shewchuk's
-//! `orient2d` (through [`crate::predicates::orient`]) and comparisons of
+//! `orient2d` (through [`crate::geometry::predicates::orient`]) and comparisons of
 //! coordinates. It runs in O(m log m) for m edges.
 //!
 //! # What is checked
@@ -61,13 +61,15 @@
 //! crossing pairs and edges through points (work-bounded; see
 //! [`CONFLICT_SEARCH_BUDGET`]).
 
-use crate::grid::Grid;
-use crate::hull_filter::hull_of_filtered;
-use crate::incidence::Incidence;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::SegmentRelation;
-use crate::predicates::{orient, orient_value, point_in_segment_interior, segment_relation};
-use crate::weight::Neumaier;
+use crate::geometry::hull_filter::hull_of_filtered;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::SegmentRelation;
+use crate::geometry::predicates::{
+    orient, orient_value, point_in_segment_interior, segment_relation,
+};
+use crate::geometry::weight::Neumaier;
+use crate::index::segment_grid::Grid;
+use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 use std::collections::HashSet;
 use std::fmt;
@@ -771,7 +773,7 @@ fn conflict_search(pts: &[Point], es: &[Edge], probs: &mut Problems) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::delaunay::delaunay;
+    use crate::triangulation::delaunay::delaunay;
 
     use crate::test_support::{edges, points as ps};
 

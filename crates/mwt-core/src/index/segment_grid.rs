@@ -6,7 +6,7 @@
 //! triangulation) rely on. The grid only narrows the search; every decision
 //! is made by the exact predicates.
 
-use crate::points::{BBox, Point};
+use crate::geometry::points::{BBox, Point};
 
 /// Geometry of a `gx x gy` grid of square cells of side `cell`.
 #[derive(Debug, Clone)]

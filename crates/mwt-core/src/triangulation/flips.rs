@@ -6,9 +6,9 @@
 //! every interior edge in slot order; after a flip the four outer edges of
 //! the quadrilateral are queued again.
 
-use crate::mesh::{HalfEdge, Mesh};
-use crate::points::{Edge, Point, PointSet};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::weight::Weight;
+use crate::triangulation::mesh::{HalfEdge, Mesh};
 use std::collections::VecDeque;
 
 /// Reusable buffers for [`flip_descent_mesh`] (no allocation per call once warm).
@@ -96,9 +96,9 @@ pub fn is_locally_minimal(m: &Mesh, pts: &[Point], w: Weight) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::delaunay::delaunay;
+    use crate::geometry::weight::total_weight;
     use crate::test_support::uniform;
-    use crate::weight::total_weight;
+    use crate::triangulation::delaunay::delaunay;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 

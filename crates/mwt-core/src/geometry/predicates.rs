@@ -2,7 +2,7 @@
 //! Shewchuk's adaptive-precision `orient2d` (the `robust` crate), so the
 //! answers are exact for any f64 input.
 
-use crate::points::Point;
+use crate::geometry::points::Point;
 use std::cmp::Ordering;
 
 /// Sign of the orientation of (a, b, c): `Greater` = counter-clockwise (left

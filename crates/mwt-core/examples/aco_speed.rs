@@ -1,6 +1,6 @@
 //! Quick timing of the ACO pieces: `cargo run --release --example aco_speed -- 160`.
 use mwt_core::aco::crossing::CrossingTable;
-use mwt_core::aco::{AcoInstance, AcoParams, CandidateMode, Criterion};
+use mwt_core::aco::{AcoInstance, AcoParams, CandidateSet, Criterion};
 use mwt_core::{Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -30,15 +30,15 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(160);
     let mode = match std::env::args().nth(2).as_deref() {
-        Some("local") => CandidateMode::Local,
-        _ => CandidateMode::All,
+        Some("local") => CandidateSet::Local,
+        _ => CandidateSet::All,
     };
     let mut rng = Pcg64::seed_from_u64(1);
     let pts = (0..n)
         .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0))
         .collect();
     let ps = PointSet::new(pts).unwrap();
-    if mode == CandidateMode::All && std::env::args().nth(3).is_none() {
+    if mode == CandidateSet::All && std::env::args().nth(3).is_none() {
         let t = Instant::now();
         let table = CrossingTable::new(&ps).unwrap();
         println!(

@@ -3,9 +3,10 @@
 use mwt_core::ga::crossover::{polygon_crossover, CrossoverOutcome, CrossoverScratch};
 use mwt_core::ga::encoding::Individual;
 use mwt_core::ga::mutation::try_flip;
-use mwt_core::ga::params::{GaParams, Init, LocalSearch, MutationMode, Selection};
-use mwt_core::ga::{init, run, run_observed, Problem};
+use mwt_core::ga::params::{GaParams, Init, MutationMode, Selection};
+use mwt_core::ga::{init, run, run_observed, GaInstance};
 use mwt_core::geometry::weight::total_weight;
+use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::triangulation::mesh::HalfEdge;
 use mwt_core::{Edge, Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
@@ -30,7 +31,7 @@ fn grid_points(k: usize) -> PointSet {
     PointSet::new(pts).unwrap()
 }
 
-fn check_individual(ind: &Individual, prob: &Problem) {
+fn check_individual(ind: &Individual, prob: &GaInstance) {
     ind.mesh.sanity_check(prob.ps).unwrap();
     let report = mwt_core::triangulation::validate::validate(prob.ps, &ind.edges(&prob.pairs));
     assert!(report.valid, "{:?}", report.problems);
@@ -45,7 +46,7 @@ fn check_individual(ind: &Individual, prob: &Problem) {
 
 type EdgeSet = BTreeSet<Edge>;
 
-fn edge_set(ind: &Individual, prob: &Problem) -> EdgeSet {
+fn edge_set(ind: &Individual, prob: &GaInstance) -> EdgeSet {
     ind.edges(&prob.pairs).into_iter().collect()
 }
 
@@ -53,9 +54,9 @@ fn edge_set(ind: &Individual, prob: &Problem) -> EdgeSet {
 fn crossover_properties(
     ps: &PointSet,
     seed: u64,
-    pop_init: impl Fn(&Problem, &mut Pcg64) -> Individual,
+    pop_init: impl Fn(&GaInstance, &mut Pcg64) -> Individual,
 ) {
-    let prob = Problem::new(ps, Weight::Euclidean);
+    let prob = GaInstance::new(ps, Weight::Euclidean);
     let mut rng = Pcg64::seed_from_u64(seed);
     let pop: Vec<Individual> = (0..8).map(|_| pop_init(&prob, &mut rng)).collect();
     let mut s = CrossoverScratch::default();
@@ -174,7 +175,7 @@ fn crossover_similar_parents_and_collinear_points() {
 #[test]
 fn flip_changes_weight_by_the_diagonals() {
     let ps = random_points(50, 5);
-    let prob = Problem::new(&ps, Weight::Euclidean);
+    let prob = GaInstance::new(&ps, Weight::Euclidean);
     let mut rng = Pcg64::seed_from_u64(9);
     let mut ind = prob.individual(init::random_insertion(ps.points(), &mut rng));
     let mut flips = 0;

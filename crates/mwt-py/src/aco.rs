@@ -3,9 +3,10 @@
 
 use crate::convert::{edges_to_array, points_from_array, to_py_err};
 use mwt_core::aco::{
-    AcoInstance as CoreInstance, AcoParams, CandidateMode, Criterion, Heuristic, LocalSearch,
-    LocalSearchScope, Progress,
+    AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope,
+    Progress,
 };
+use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::{MwtError, Weight};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -31,7 +32,7 @@ impl PyAcoInstance {
     #[pyo3(signature = (points, candidates = "all"))]
     fn new(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, candidates: &str) -> PyResult<Self> {
         let ps = points_from_array(&points)?;
-        let mode = CandidateMode::parse(candidates).map_err(to_py_err)?;
+        let mode = CandidateSet::parse(candidates).map_err(to_py_err)?;
         let inner = py
             .detach(|| CoreInstance::new(ps, mode))
             .map_err(to_py_err)?;

@@ -5,7 +5,8 @@
 //! the exception propagates.
 
 use crate::convert::{edges_to_array, points_from_array, to_py_err};
-use mwt_core::ga::params::{GaParams, Init, LocalSearch, MutationMode, Selection};
+use mwt_core::ga::params::{GaParams, Init, MutationMode, Selection};
+use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::{MwtError, Weight};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;

@@ -11,7 +11,7 @@
 //! candidate in its conflict list. F(i) is the alive candidates at i, so the
 //! paper's IntersectSolution test always passes and is not needed.
 
-use super::candidates::CandidateGraph;
+use super::candidates::ConstructionGraph;
 use super::completion::complete_with_cdt;
 use super::params::Criterion;
 use super::select_point::select_point;
@@ -32,7 +32,7 @@ pub struct AntSolution {
 
 impl AntSolution {
     /// All edges, sorted.
-    pub fn edges(&self, g: &CandidateGraph) -> Vec<Edge> {
+    pub fn edges(&self, g: &ConstructionGraph) -> Vec<Edge> {
         let mut v: Vec<Edge> = self.other.clone();
         v.extend(self.chosen.iter().map(|&c| g.edges[c as usize]));
         v.sort_unstable();
@@ -66,7 +66,7 @@ pub struct AntState {
 
 impl AntState {
     /// The state right after S_k <- RNG: every candidate alive.
-    pub fn initial(g: &CandidateGraph) -> Self {
+    pub fn initial(g: &ConstructionGraph) -> Self {
         let n = g.n();
         let count: Vec<u32> = (0..n).map(|p| g.incident(p).len() as u32).collect();
         let mut active = Vec::new();
@@ -140,14 +140,14 @@ impl AntState {
 
     /// Account for candidate c, whose alive bit was just cleared.
     #[inline]
-    fn on_killed(&mut self, g: &CandidateGraph, c: usize) {
+    fn on_killed(&mut self, g: &ConstructionGraph, c: usize) {
         let e = g.edges[c];
         self.drop_feasible(e.a());
         self.drop_feasible(e.b());
     }
 
     #[inline]
-    fn kill(&mut self, g: &CandidateGraph, c: usize) {
+    fn kill(&mut self, g: &ConstructionGraph, c: usize) {
         let (w, bit) = (c / 64, 1u64 << (c % 64));
         if self.alive[w] & bit != 0 {
             self.alive[w] &= !bit;
@@ -157,7 +157,7 @@ impl AntState {
 
     /// S_k <- S_k ∪ {c}, then UpdateFeasiblePoints: kill c and every alive
     /// candidate conflicting with it (word-wise on dense conflict rows).
-    fn add(&mut self, g: &CandidateGraph, c: usize) {
+    fn add(&mut self, g: &ConstructionGraph, c: usize) {
         self.chosen.push(c as u32);
         self.kill(g, c);
         if let Some((lo, row)) = g.conflict_row(c) {
@@ -234,7 +234,7 @@ pub struct BuildStats {
 #[derive(Clone, Copy)]
 pub struct Construction<'a> {
     pub ps: &'a PointSet,
-    pub graph: &'a CandidateGraph,
+    pub graph: &'a ConstructionGraph,
     /// The state after S_k <- RNG.
     pub init: &'a AntState,
     pub criterion: Criterion,
@@ -356,8 +356,8 @@ mod tests {
         v.extend((0..6).map(|k| crate::Point::new(100.0 + 50.0 * k as f64, 1200.0)));
         let ps = PointSet::new(v).unwrap();
         for g in [
-            CandidateGraph::all(&ps).unwrap(),
-            CandidateGraph::local(&ps, 6).unwrap(),
+            ConstructionGraph::all(&ps).unwrap(),
+            ConstructionGraph::local(&ps, 6).unwrap(),
         ] {
             let choice = vec![1.0; g.len()];
             let init = AntState::initial(&g);

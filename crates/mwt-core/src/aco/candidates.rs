@@ -7,11 +7,11 @@
 //! ("free" edges) is small (about 10n for uniform points) and the per-ant
 //! work touches only it.
 //!
-//! - [`CandidateGraph::all`]: every usable point pair, conflicts taken from
+//! - [`ConstructionGraph::all`]: every usable point pair, conflicts taken from
 //!   the exact all-pairs [`CrossingTable`]. Feasibility is exact and an ant
 //!   always ends with a triangulation (a maximal set of non-crossing
 //!   segments none of which passes through a point is one).
-//! - [`CandidateGraph::local`]: Delaunay edges plus each point's k nearest
+//! - [`ConstructionGraph::local`]: Delaunay edges plus each point's k nearest
 //!   neighbours; conflicts found with a uniform grid; memory O(n k). An ant
 //!   may end with faces its candidates cannot triangulate; it is then
 //!   completed by a constrained Delaunay triangulation (see `build_solution`).
@@ -22,14 +22,14 @@ use crate::error::MwtResult;
 use crate::geometry::hull::triangulation_edge_count;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
 use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
-use crate::index::neighbour_grid::PointGrid;
+use crate::index::neighbour_grid::NeighbourGrid;
 use crate::triangulation::delaunay::delaunay;
 use crate::triangulation::incidence::Incidence;
 use std::collections::HashMap;
 
 /// Start edges, candidate edges, conflicts and incidences of one instance.
 #[derive(Debug, Clone)]
-pub struct CandidateGraph {
+pub struct ConstructionGraph {
     n: usize,
     /// S_0: the RNG edges, sorted.
     pub start: Vec<Edge>,
@@ -76,7 +76,7 @@ fn morton(x: u32, y: u32) -> u32 {
 /// Largest dense conflict-row matrix built (bytes).
 pub const DENSE_ROWS_MAX_BYTES: usize = 64 << 20;
 
-impl CandidateGraph {
+impl ConstructionGraph {
     /// All pairs, exact feasibility through the all-pairs crossing table.
     pub fn all(ps: &PointSet) -> MwtResult<Self> {
         let table = CrossingTable::new(ps)?;
@@ -134,7 +134,7 @@ impl CandidateGraph {
     /// Delaunay edges plus the k nearest neighbours of every point.
     pub fn local(ps: &PointSet, k: usize) -> MwtResult<Self> {
         let pts = ps.points();
-        let grid = PointGrid::new(pts);
+        let grid = NeighbourGrid::new(pts);
         let mut pool: Vec<Edge> = delaunay(ps)?;
         for i in 0..ps.len() {
             for j in grid.k_nearest(pts, i, k) {
@@ -157,7 +157,7 @@ impl CandidateGraph {
     pub fn from_pool(ps: &PointSet, mut pool: Vec<Edge>) -> MwtResult<Self> {
         let pts = ps.points();
         let start = relative_neighbourhood_graph(ps)?;
-        let grid = PointGrid::new(pts);
+        let grid = NeighbourGrid::new(pts);
         pool.sort_unstable();
         pool.dedup();
         // Drop start edges and edges through a third point.
@@ -300,7 +300,7 @@ impl CandidateGraph {
                 });
             }
         }
-        CandidateGraph {
+        ConstructionGraph {
             n,
             target: triangulation_edge_count(ps),
             delaunay: delaunay(ps).unwrap_or_default(),
@@ -384,7 +384,7 @@ impl CandidateGraph {
 }
 
 /// Does the open segment e contain a third input point? (grid query, exact test)
-fn passes_through_point(grid: &PointGrid, pts: &[Point], e: Edge) -> bool {
+fn passes_through_point(grid: &NeighbourGrid, pts: &[Point], e: Edge) -> bool {
     let (p, q) = (pts[e.a()], pts[e.b()]);
     let lo = Point::new(p.x.min(q.x), p.y.min(q.y));
     let hi = Point::new(p.x.max(q.x), p.y.max(q.y));
@@ -395,7 +395,7 @@ fn passes_through_point(grid: &PointGrid, pts: &[Point], e: Edge) -> bool {
 
 /// All pairs (x < y) of conflicting segments, found through the grid cells
 /// their bounding boxes cover. Sorted, no duplicates.
-fn conflicting_pairs(grid: &PointGrid, pts: &[Point], segs: &[Edge]) -> Vec<(u32, u32)> {
+fn conflicting_pairs(grid: &NeighbourGrid, pts: &[Point], segs: &[Edge]) -> Vec<(u32, u32)> {
     let cells = grid.nx * grid.ny;
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); cells];
     for (s, e) in segs.iter().enumerate() {

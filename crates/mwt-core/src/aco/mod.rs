@@ -28,11 +28,12 @@ use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Neumaier, Weight};
 use crate::triangulation::flips::flip_descent;
+use crate::triangulation::flips::LocalSearch;
 use build_solution::{
     build_solution, build_solution_into, AntSolution, AntState, BuildStats, Construction,
 };
-use candidates::CandidateGraph;
-pub use params::{AcoParams, CandidateMode, Criterion, Heuristic, LocalSearch, LocalSearchScope};
+use candidates::ConstructionGraph;
+pub use params::{AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope};
 use pheromone::{heuristic_values, update_trails, Pheromone};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -45,9 +46,9 @@ pub const LOCAL_K: usize = 10;
 #[derive(Debug, Clone)]
 pub struct AcoInstance {
     ps: PointSet,
-    graph: CandidateGraph,
+    graph: ConstructionGraph,
     init: AntState,
-    mode: CandidateMode,
+    mode: CandidateSet,
 }
 
 /// Why a run stopped.
@@ -107,11 +108,11 @@ pub struct AcoRun {
 
 impl AcoInstance {
     /// Precompute the RNG start and the candidate graph.
-    pub fn new(ps: PointSet, mode: CandidateMode) -> MwtResult<Self> {
+    pub fn new(ps: PointSet, mode: CandidateSet) -> MwtResult<Self> {
         let graph = match mode {
-            CandidateMode::All => CandidateGraph::all(&ps)?,
-            CandidateMode::Local => CandidateGraph::local(&ps, LOCAL_K)?,
-            CandidateMode::Diamond => CandidateGraph::diamond(&ps)?,
+            CandidateSet::All => ConstructionGraph::all(&ps)?,
+            CandidateSet::Local => ConstructionGraph::local(&ps, LOCAL_K)?,
+            CandidateSet::Diamond => ConstructionGraph::diamond(&ps)?,
         };
         let init = AntState::initial(&graph);
         Ok(AcoInstance {
@@ -125,10 +126,10 @@ impl AcoInstance {
     pub fn points(&self) -> &PointSet {
         &self.ps
     }
-    pub fn graph(&self) -> &CandidateGraph {
+    pub fn graph(&self) -> &ConstructionGraph {
         &self.graph
     }
-    pub fn mode(&self) -> CandidateMode {
+    pub fn mode(&self) -> CandidateSet {
         self.mode
     }
     /// Bytes held by the precomputation.

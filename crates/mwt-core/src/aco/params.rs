@@ -4,6 +4,7 @@
 //! the middle of the paper's best range 0.10-0.50.
 
 use crate::error::{MwtError, MwtResult};
+use crate::triangulation::flips::LocalSearch;
 
 /// SelectPoint's rule when the current point has no feasible point (§IV).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,27 +53,6 @@ impl Heuristic {
     }
 }
 
-/// The optional daemon action of §III.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LocalSearch {
-    None,
-    /// Edge-flip descent to a locally minimal triangulation.
-    Flip,
-}
-
-impl LocalSearch {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "none" => Ok(LocalSearch::None),
-            "flip" => Ok(LocalSearch::Flip),
-            _ => Err(MwtError::param(
-                "local_search",
-                format!("unknown local search '{s}'; choose 'none' or 'flip'"),
-            )),
-        }
-    }
-}
-
 /// Which ants the daemon action improves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LocalSearchScope {
@@ -95,7 +75,7 @@ impl LocalSearchScope {
 
 /// Candidate edges the ants choose from (see `candidates.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CandidateMode {
+pub enum CandidateSet {
     /// Every pair of points, with the exact all-pairs crossing table.
     All,
     /// Delaunay edges plus each point's k nearest neighbours; sparse conflict
@@ -106,12 +86,12 @@ pub enum CandidateMode {
     Diamond,
 }
 
-impl CandidateMode {
+impl CandidateSet {
     pub fn parse(s: &str) -> MwtResult<Self> {
         match s {
-            "all" => Ok(CandidateMode::All),
-            "local" => Ok(CandidateMode::Local),
-            "diamond" => Ok(CandidateMode::Diamond),
+            "all" => Ok(CandidateSet::All),
+            "local" => Ok(CandidateSet::Local),
+            "diamond" => Ok(CandidateSet::Diamond),
             _ => Err(MwtError::param(
                 "candidates",
                 format!("unknown candidate set '{s}'; choose 'all', 'local' or 'diamond'"),
@@ -284,6 +264,6 @@ mod tests {
         assert!(Criterion::from_number(4).is_err());
         assert!(Heuristic::parse("x").is_err());
         assert!(LocalSearch::parse("2opt").is_err());
-        assert!(CandidateMode::parse("some").is_err());
+        assert!(CandidateSet::parse("some").is_err());
     }
 }

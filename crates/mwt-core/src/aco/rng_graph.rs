@@ -24,7 +24,7 @@
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, Point, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
-use crate::index::neighbour_grid::PointGrid;
+use crate::index::neighbour_grid::NeighbourGrid;
 use crate::triangulation::delaunay::delaunay;
 
 /// Is r strictly inside the lune of p and q (squared distances, f64)?
@@ -61,7 +61,7 @@ pub fn rng_brute_force(ps: &PointSet) -> Vec<Edge> {
 /// [`rng_brute_force`] (tested).
 pub fn relative_neighbourhood_graph(ps: &PointSet) -> MwtResult<Vec<Edge>> {
     let pts = ps.points();
-    let grid = PointGrid::new(pts);
+    let grid = NeighbourGrid::new(pts);
     let mut out = Vec::new();
     for e in delaunay(ps)? {
         let (a, b) = (e.a(), e.b());

@@ -13,7 +13,7 @@ use crate::exact::diamond::diamond_candidates;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
 use crate::geometry::weight::Weight;
-use crate::index::range_grid::PointGrid;
+use crate::index::range_grid::RangeGrid;
 
 /// Largest n for the all-pairs candidate set (squared weight): n(n-1)/2
 /// edges and the empty triangles on them.
@@ -64,7 +64,7 @@ pub fn candidate_edges(ps: &PointSet, w: Weight, mode: CandidateMode) -> MwtResu
 pub fn all_pairs(ps: &PointSet) -> Vec<Edge> {
     let pts = ps.points();
     let n = pts.len();
-    let grid = PointGrid::new(pts, 2.0);
+    let grid = RangeGrid::new(pts, 2.0);
     let mut out = Vec::with_capacity(n * (n - 1) / 2);
     for i in 0..n {
         for j in i + 1..n {

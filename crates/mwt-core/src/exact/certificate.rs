@@ -42,7 +42,7 @@ pub fn check_triangulation(
     pts: &[Point],
     edges: &[Edge],
     expected: usize,
-    grid: &crate::index::range_grid::PointGrid,
+    grid: &crate::index::range_grid::RangeGrid,
 ) -> Result<(), String> {
     if edges.len() != expected {
         return Err(format!(

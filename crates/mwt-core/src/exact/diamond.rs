@@ -26,7 +26,7 @@
 use crate::geometry::hull::hull_edges;
 use crate::geometry::points::{Edge, Point, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
-use crate::index::range_grid::PointGrid;
+use crate::index::range_grid::RangeGrid;
 use std::f64::consts::PI;
 
 /// Base angle of the diamond test (Drysdale, McElfresh & Snoeyink): pi/4.6.
@@ -72,7 +72,7 @@ pub fn diamond_candidates(ps: &PointSet) -> Vec<Edge> {
 pub fn diamond_candidates_with_angle(ps: &PointSet, theta: f64) -> Vec<Edge> {
     let pts = ps.points();
     let n = pts.len();
-    let grid = PointGrid::new(pts, 1.0);
+    let grid = RangeGrid::new(pts, 1.0);
     // Shrink the angle a little: a smaller diamond is conservative.
     let theta = theta * (1.0 - 1e-9);
     let tan_t = theta.tan();
@@ -267,7 +267,7 @@ fn add_witness(
 /// boundary, where a whole bin cannot be covered by one witness).
 #[allow(clippy::too_many_arguments)]
 fn interval_done(
-    g: &PointGrid,
+    g: &RangeGrid,
     p: Point,
     lo: f64,
     w: f64,
@@ -412,7 +412,7 @@ fn witness_factors(theta: f64) -> Vec<f64> {
 
 /// An upper bound on the distance from p to the farthest point of the grid's
 /// bounding box inside the angular sector [a0, a1] (p inside the box).
-fn sector_reach(g: &PointGrid, p: Point, a0: f64, a1: f64) -> f64 {
+fn sector_reach(g: &RangeGrid, p: Point, a0: f64, a1: f64) -> f64 {
     let exit = |a: f64| -> f64 {
         let (c, s) = (a.cos(), a.sin());
         let mut t = f64::INFINITY;
@@ -447,7 +447,7 @@ fn sector_reach(g: &PointGrid, p: Point, a0: f64, a1: f64) -> f64 {
 }
 
 /// Visit the points of the cells at Chebyshev distance exactly k from (cx, cy).
-fn for_ring(g: &PointGrid, cx: isize, cy: isize, k: isize, mut f: impl FnMut(u32)) {
+fn for_ring(g: &RangeGrid, cx: isize, cy: isize, k: isize, mut f: impl FnMut(u32)) {
     let (nx, ny) = (g.nx as isize, g.ny as isize);
     let mut visit = |ix: isize, iy: isize| {
         if ix >= 0 && iy >= 0 && ix < nx && iy < ny {
@@ -473,7 +473,7 @@ fn for_ring(g: &PointGrid, cx: isize, cy: isize, k: isize, mut f: impl FnMut(u32
 /// The explicit diamond test of pq: false if pq passes through a point or if
 /// both triangles clearly contain a point.
 fn survives_explicit(
-    g: &PointGrid,
+    g: &RangeGrid,
     pts: &[Point],
     p_idx: usize,
     q_idx: usize,

@@ -7,7 +7,7 @@
 use super::graph::CandidateGraph;
 use crate::geometry::points::Point;
 use crate::geometry::predicates::orient;
-use crate::index::range_grid::PointGrid;
+use crate::index::range_grid::RangeGrid;
 use std::cmp::Ordering;
 
 #[derive(Debug, Clone)]
@@ -22,7 +22,7 @@ pub struct EmptyTriangles {
 }
 
 impl EmptyTriangles {
-    pub fn build(pts: &[Point], g: &CandidateGraph, grid: &PointGrid) -> Self {
+    pub fn build(pts: &[Point], g: &CandidateGraph, grid: &RangeGrid) -> Self {
         let mut verts = Vec::new();
         let mut sides = Vec::new();
         for (e_ab, e) in g.edges.iter().enumerate() {
@@ -108,7 +108,7 @@ impl EmptyTriangles {
 /// Does the ccw triangle `tri` contain no input point in its interior? Its
 /// sides are candidate edges, which pass through no point, and its vertices
 /// are excluded, so only strict interiority matters. Exact.
-fn is_empty(pts: &[Point], grid: &PointGrid, tri: [usize; 3]) -> bool {
+fn is_empty(pts: &[Point], grid: &RangeGrid, tri: [usize; 3]) -> bool {
     let [a, b, c] = tri.map(|i| pts[i]);
     let mut empty = true;
     grid.for_each_in_box(

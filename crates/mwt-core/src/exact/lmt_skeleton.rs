@@ -20,7 +20,7 @@ use super::empty_triangles::EmptyTriangles;
 use super::graph::CandidateGraph;
 use crate::geometry::points::{Edge, Point};
 use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
-use crate::index::range_grid::PointGrid;
+use crate::index::range_grid::RangeGrid;
 use std::cmp::Ordering;
 
 /// State of the candidate edges after the elimination loop.
@@ -41,7 +41,7 @@ pub fn lmt_skeleton(
     g: &CandidateGraph,
     tris: &EmptyTriangles,
     fixed: &[bool],
-    grid: &PointGrid,
+    grid: &RangeGrid,
 ) -> Skeleton {
     let m = g.edges.len();
     let mut alive = vec![true; m];
@@ -139,7 +139,7 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
 
 /// `certain[e]`: alive and crossed by no other alive edge. Segment grid:
 /// every alive edge is registered in the cells under its bounding box.
-pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid) -> Vec<bool> {
+pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
     let m = edges.len();
     let nc = grid.nx * grid.ny;
     let mut start = vec![0u32; nc + 1];
@@ -199,7 +199,7 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid
 
 /// Calls `f` with every grid cell under the bounding box of segment `e`.
 #[inline]
-fn for_each_cell_under(pts: &[Point], grid: &PointGrid, e: &Edge, mut f: impl FnMut(usize)) {
+fn for_each_cell_under(pts: &[Point], grid: &RangeGrid, e: &Edge, mut f: impl FnMut(usize)) {
     let (p, q) = (pts[e.a()], pts[e.b()]);
     let (x0, x1) = (grid.ix(p.x.min(q.x)), grid.ix(p.x.max(q.x)));
     let (y0, y1) = (grid.iy(p.y.min(q.y)), grid.iy(p.y.max(q.y)));

@@ -26,7 +26,7 @@ use crate::error::{MwtError, MwtResult};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Weight};
-use crate::index::range_grid::PointGrid;
+use crate::index::range_grid::RangeGrid;
 use candidates::{candidate_edges, CandidateMode};
 pub use certificate::Certificate;
 use precise::{weight_dd, Dd};
@@ -78,7 +78,7 @@ pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Ex
     let cand = candidate_edges(ps, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
-    let grid = PointGrid::new(pts, 2.0);
+    let grid = RangeGrid::new(pts, 2.0);
     let g = graph::CandidateGraph::new(n, cand);
     let tris = empty_triangles::EmptyTriangles::build(pts, &g, &grid);
     cert.empty_triangles = tris.len();

@@ -28,13 +28,14 @@ pub mod selection;
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::Weight;
+use crate::triangulation::flips::LocalSearch;
 use crate::triangulation::flips::{flip_descent_mesh, FlipScratch};
 use crate::triangulation::mesh::Mesh;
 use adaptive::adaptive_probability;
 use crossover::{polygon_crossover, CrossoverOutcome, CrossoverScratch};
 use encoding::{Individual, PairIndex};
 use fitness::Lengths;
-use params::{GaParams, Init, LocalSearch};
+use params::{GaParams, Init};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use selection::{best_index, elitist_replace, worst_index, Selector};
@@ -98,18 +99,19 @@ pub struct GaResult {
     pub memory_bytes: usize,
 }
 
-/// Everything the operators share for one problem.
-pub struct Problem<'a> {
+/// One instance under one weight: the pair index and the fixed-point edge
+/// lengths that every operator of a run shares.
+pub struct GaInstance<'a> {
     pub ps: &'a PointSet,
     pub pairs: PairIndex,
     pub lengths: Lengths,
 }
 
-impl<'a> Problem<'a> {
+impl<'a> GaInstance<'a> {
     pub fn new(ps: &'a PointSet, w: Weight) -> Self {
         let pairs = PairIndex::new(ps.len());
         let lengths = Lengths::new(ps.points(), &pairs, w);
-        Problem { ps, pairs, lengths }
+        GaInstance { ps, pairs, lengths }
     }
     pub fn individual(&self, mesh: Mesh) -> Individual {
         let mut ind = Individual::from_mesh(mesh, &self.pairs);
@@ -121,7 +123,7 @@ impl<'a> Problem<'a> {
 
 /// The initial population (Algorithm 2, i).
 pub fn initial_population(
-    prob: &Problem,
+    prob: &GaInstance,
     p: &GaParams,
     rng: &mut Pcg64,
 ) -> MwtResult<Vec<Individual>> {
@@ -199,7 +201,7 @@ struct Counts {
 /// search, evaluation. `span` = (w_min, w_max) of the current population.
 #[allow(clippy::too_many_arguments)]
 fn breed(
-    prob: &Problem,
+    prob: &GaInstance,
     p: &GaParams,
     w: Weight,
     (p1, p2): (&Individual, &Individual),
@@ -293,12 +295,12 @@ pub fn run_observed(
     seed: u64,
     p: &GaParams,
     mut progress: impl FnMut(usize, usize, f64) -> bool,
-    mut observe: impl FnMut(usize, &[Individual], &Problem),
+    mut observe: impl FnMut(usize, &[Individual], &GaInstance),
 ) -> MwtResult<GaResult> {
     p.validate()?;
     let start = Instant::now();
     let mut rng = Pcg64::seed_from_u64(seed);
-    let prob = Problem::new(ps, w);
+    let prob = GaInstance::new(ps, w);
     let total = prob.lengths.total();
 
     let mut pop = initial_population(&prob, p, &mut rng)?;

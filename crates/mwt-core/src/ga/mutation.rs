@@ -125,7 +125,7 @@ pub fn mutate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ga::Problem;
+    use crate::ga::GaInstance;
     use crate::geometry::points::PointSet;
     use rand::SeedableRng;
 
@@ -136,7 +136,7 @@ mod tests {
             .map(|_| Point::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)))
             .collect();
         let ps = PointSet::new(pts).unwrap();
-        let prob = Problem::new(&ps, crate::geometry::weight::Weight::Euclidean);
+        let prob = GaInstance::new(&ps, crate::geometry::weight::Weight::Euclidean);
         let mut ind = prob.individual(super::super::init::random_insertion(ps.points(), &mut rng));
         // p = 0 flips nothing; p = 1 chooses every interior edge once.
         let mut chosen = Vec::new();
@@ -191,7 +191,7 @@ mod tests {
         check(&ind, &prob, &ps);
     }
 
-    fn check(ind: &Individual, prob: &Problem, ps: &PointSet) {
+    fn check(ind: &Individual, prob: &GaInstance, ps: &PointSet) {
         ind.mesh.sanity_check(ps).unwrap();
         assert!(ind.is_consistent(&prob.pairs));
         assert_eq!(ind.fixed, prob.lengths.fixed_weight(&ind.bits));

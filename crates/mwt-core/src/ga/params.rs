@@ -2,6 +2,7 @@
 //! popsize 30-60, C 0.1-0.5 (0.4 best), Pc 0.5-0.6, Pm 0.001-0.1 (§5).
 
 use crate::error::{MwtError, MwtResult};
+use crate::triangulation::flips::LocalSearch;
 
 /// How the initial PopuSize triangulations are made (the paper is silent).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -43,15 +44,6 @@ pub enum MutationMode {
     PerString,
 }
 
-/// Optional local search on each offspring.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum LocalSearch {
-    #[default]
-    None,
-    /// Flip descent ([`crate::triangulation::flips`]) after mutation.
-    Flip,
-}
-
 macro_rules! parse_enum {
     ($ty:ident, $name:literal, { $($s:literal => $v:expr),+ $(,)? }) => {
         impl $ty {
@@ -82,10 +74,6 @@ parse_enum!(Selection, "selection", {
 parse_enum!(MutationMode, "mutation", {
     "per_edge" => MutationMode::PerEdge,
     "per_string" => MutationMode::PerString,
-});
-parse_enum!(LocalSearch, "local_search", {
-    "none" => LocalSearch::None,
-    "flip" => LocalSearch::Flip,
 });
 
 /// All GMWT parameters.

@@ -4,7 +4,7 @@
 use crate::geometry::points::{BBox, Point};
 
 /// A uniform grid of point indices for range queries.
-pub struct PointGrid {
+pub struct NeighbourGrid {
     pub x0: f64,
     pub y0: f64,
     pub cell: f64,
@@ -14,7 +14,7 @@ pub struct PointGrid {
     items: Vec<u32>,
 }
 
-impl PointGrid {
+impl NeighbourGrid {
     pub fn new(pts: &[Point]) -> Self {
         let bb = BBox::of(pts);
         let (x0, y0) = (bb.x0, bb.y0);
@@ -28,7 +28,7 @@ impl PointGrid {
         cell = cell.max(w.max(h) / (4 * n) as f64);
         let nx = ((w / cell) as usize + 1).min(4 * n);
         let ny = ((h / cell) as usize + 1).min(4 * n);
-        let mut grid = PointGrid {
+        let mut grid = NeighbourGrid {
             x0,
             y0,
             cell,
@@ -91,7 +91,7 @@ impl PointGrid {
     }
 }
 
-impl PointGrid {
+impl NeighbourGrid {
     /// Points in cell `c`.
     #[inline]
     pub fn cell_items(&self, c: usize) -> &[u32] {

@@ -6,7 +6,7 @@ use crate::geometry::points::{BBox, Point};
 
 /// Points bucketed into `nx * ny` rectangular cells covering their bounding box.
 #[derive(Debug, Clone)]
-pub struct PointGrid {
+pub struct RangeGrid {
     pub x0: f64,
     pub y0: f64,
     pub x1: f64,
@@ -20,7 +20,7 @@ pub struct PointGrid {
     items: Vec<u32>,
 }
 
-impl PointGrid {
+impl RangeGrid {
     /// A grid with about `per_cell` points per cell on uniform input.
     pub fn new(pts: &[Point], per_cell: f64) -> Self {
         let n = pts.len().max(1);
@@ -33,7 +33,7 @@ impl PointGrid {
         let ny = ((cells * h / w).sqrt().round() as usize).clamp(1, (cap / nx).max(1));
         let cx = w / nx as f64;
         let cy = h / ny as f64;
-        let mut g = PointGrid {
+        let mut g = RangeGrid {
             x0,
             y0,
             x1,

@@ -1,5 +1,5 @@
 //! A uniform bucket grid over the bounding box of a point set, with a
-//! conservative segment rasterisation: [`Grid::cells_of_segment`] visits every
+//! conservative segment rasterisation: [`SegmentGrid::cells_of_segment`] visits every
 //! cell the segment touches (and possibly a few neighbours), never fewer.
 //! Two segments that share a point therefore always share a visited cell,
 //! which is what the exact conflict searches (validator diagnostics, greedy
@@ -10,7 +10,7 @@ use crate::geometry::points::{BBox, Point};
 
 /// Geometry of a `gx x gy` grid of square cells of side `cell`.
 #[derive(Debug, Clone)]
-pub struct Grid {
+pub struct SegmentGrid {
     pub minx: f64,
     pub miny: f64,
     pub cell: f64,
@@ -22,10 +22,10 @@ pub struct Grid {
     margin: f64,
 }
 
-impl Grid {
+impl SegmentGrid {
     /// A grid with about `target_cells` cells over the bounding box of `pts`
     /// (which must be non-empty and not all equal).
-    pub fn new(pts: &[Point], target_cells: usize) -> Grid {
+    pub fn new(pts: &[Point], target_cells: usize) -> SegmentGrid {
         let bb = BBox::of(pts);
         let (minx, miny, maxx, maxy) = (bb.x0, bb.y0, bb.x1, bb.y1);
         let (w, h) = bb.extent();
@@ -39,7 +39,7 @@ impl Grid {
         let gy = ((h / cell).floor() as usize + 1).max(1);
         let scale = minx.abs().max(maxx.abs()).max(miny.abs()).max(maxy.abs());
         let margin = cell * 1e-9 + scale * 4.0 * f64::EPSILON;
-        Grid {
+        SegmentGrid {
             minx,
             miny,
             cell,
@@ -101,7 +101,7 @@ impl Grid {
         });
     }
 
-    /// As [`Grid::cells_of_segment`], stopping as soon as `f` returns false;
+    /// As [`SegmentGrid::cells_of_segment`], stopping as soon as `f` returns false;
     /// returns false if it stopped early.
     pub fn try_cells_of_segment(
         &self,
@@ -151,7 +151,7 @@ mod tests {
         let pts: Vec<Point> = (0..100)
             .map(|i| Point::new((i * 37 % 101) as f64, (i * 53 % 97) as f64))
             .collect();
-        let g = Grid::new(&pts, 100);
+        let g = SegmentGrid::new(&pts, 100);
         for i in 0..pts.len() {
             for j in (i + 1)..pts.len() {
                 let mut cells = Vec::new();

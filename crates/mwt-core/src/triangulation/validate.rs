@@ -68,7 +68,7 @@ use crate::geometry::predicates::{
     orient, orient_value, point_in_segment_interior, segment_relation,
 };
 use crate::geometry::weight::Neumaier;
-use crate::index::segment_grid::Grid;
+use crate::index::segment_grid::SegmentGrid;
 use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 use std::collections::HashSet;
@@ -657,7 +657,7 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
 /// `(label, rank)` with `label[local] = original` and `rank[original] = local`.
 fn cell_order(pts: &[Point]) -> (Vec<u32>, Vec<u32>) {
     let n = pts.len();
-    let grid = Grid::new(pts, n);
+    let grid = SegmentGrid::new(pts, n);
     let cells: Vec<u32> = pts.iter().map(|&p| grid.cell_of(p) as u32).collect();
     let mut start = vec![0u32; grid.num_cells() + 1];
     for &c in &cells {
@@ -682,7 +682,7 @@ fn cell_order(pts: &[Point]) -> (Vec<u32>, Vec<u32>) {
 /// [`CONFLICT_SEARCH_BUDGET`]. Collinear overlaps at a shared endpoint were
 /// already reported from the angular sort and are not repeated.
 fn conflict_search(pts: &[Point], es: &[Edge], probs: &mut Problems) {
-    let grid = Grid::new(pts, es.len().max(pts.len()));
+    let grid = SegmentGrid::new(pts, es.len().max(pts.len()));
     let mut cells: Vec<Vec<u32>> = vec![Vec::new(); grid.num_cells()];
     let mut work = 0usize;
     let truncated = |probs: &mut Problems| {

@@ -56,7 +56,7 @@ use crate::geometry::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
 use crate::geometry::hull_filter::hull_of_filtered;
 use crate::geometry::points::{Edge, Point, PointSet};
 use crate::geometry::predicates::{orient, point_in_segment_interior, segments_conflict};
-use crate::index::segment_grid::Grid;
+use crate::index::segment_grid::SegmentGrid;
 use crate::triangulation::greedy::bucket_queue::BucketQueue;
 use crate::triangulation::validate::cmp_angle;
 use std::cmp::Ordering;
@@ -143,7 +143,7 @@ struct Gt<'a> {
     pts: &'a [Point],
     /// Original label of each point: the GT order breaks ties by these.
     orig: &'a [u32],
-    grid: Grid,
+    grid: SegmentGrid,
     /// Points of each cell (compressed rows).
     cell_start: Vec<u32>,
     cell_pts: Vec<u32>,
@@ -166,7 +166,7 @@ struct Gt<'a> {
 impl<'a> Gt<'a> {
     fn new(pts: &'a [Point], orig: &'a [u32]) -> Self {
         let n = pts.len();
-        let grid = Grid::new(pts, n);
+        let grid = SegmentGrid::new(pts, n);
         let nc = grid.num_cells();
         let mut cell_start = vec![0u32; nc + 1];
         let cells: Vec<usize> = pts.iter().map(|&p| grid.cell_of(p)).collect();
@@ -492,7 +492,7 @@ pub fn greedy(ps: &PointSet) -> Vec<Edge> {
     let pts = ps.points();
     // Relabel in row-major grid-cell order: neighbours in the plane become
     // neighbours in memory. Ties are still broken by the original labels.
-    let grid = Grid::new(pts, pts.len());
+    let grid = SegmentGrid::new(pts, pts.len());
     let mut order: Vec<u32> = (0..pts.len() as u32).collect();
     order.sort_by_cached_key(|&i| (grid.cell_of(pts[i as usize]), i));
     let local: Vec<Point> = order.iter().map(|&i| pts[i as usize]).collect();

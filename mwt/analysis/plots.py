@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from mwt.analysis.summary import setting_columns, setting_label  # noqa: E402
+from mwt.analysis.labels import setting_columns, setting_label  # noqa: E402
 
 
 def boxplot(

@@ -13,23 +13,9 @@ from collections.abc import Callable, Mapping
 
 import pandas as pd
 
-#: Parameter columns never used to tell settings apart (they do not change the search).
-_NOT_SETTINGS = {"param.progress_every"}
+from mwt.analysis.labels import setting_columns
 
 Optima = Mapping[tuple[str, str], float] | Callable[[str, str], float | None] | None
-
-
-def setting_columns(df: pd.DataFrame) -> list[str]:
-    """The ``param.*`` columns that take more than one value for some solver of
-    the study: together with the solver they define a setting."""
-    cols = []
-    for c in df.columns:
-        if not c.startswith("param.") or c in _NOT_SETTINGS:
-            continue
-        values = df[c].map(lambda v: None if v is None or v != v else repr(v))
-        if values.groupby(df["solver"]).nunique().max() > 1:
-            cols.append(c)
-    return cols
 
 
 def _lookup(optima: Optima, sha: str, weight: str) -> float | None:
@@ -89,19 +75,6 @@ def summarize(
         out["gap_best_pct"] = 100.0 * (out["best"] - out["optimum"]) / out["optimum"]
         out["gap_avg_pct"] = 100.0 * (out["average"] - out["optimum"]) / out["optimum"]
     return out
-
-
-def setting_label(row: Mapping[str, object], params: list[str]) -> str:
-    """A compact label of a setting, e.g. ``beta=5 rho=0.25 elitist=True``."""
-    parts = []
-    for c in params:
-        v = row[c]
-        if v is None or (isinstance(v, float) and v != v):
-            continue  # not a parameter of this row's solver
-        if isinstance(v, float) and v.is_integer():
-            v = int(v)
-        parts.append(f"{c.removeprefix('param.')}={v}")
-    return " ".join(parts) if parts else "default"
 
 
 def best_settings(table: pd.DataFrame, top: int = 4) -> pd.DataFrame:

@@ -10,7 +10,8 @@
     mwt draw FILE [--solver NAME | --edges EDGES] [--highlight EDGES] --out PNG
     mwt validate FILE --edges EDGES
     mwt run ...    (the experiment runner, mwt.runner.app)
-    mwt report NAME [--base DIR] [--out DIR]   (tables and figures of a study)
+    mwt report NAME [--base DIR] [--out DIR] [--where EXPR]   (tables, statistics, figures)
+    mwt export NAME --format parquet|csv|iohprofiler [--edges] [--out DIR]
 
 FILE is a point file (text, CSV, TSPLIB ``.tsp``, JSON) or the id of a
 committed instance (``mwt instances list``). Exit codes: 0 success, 2 bad
@@ -125,16 +126,63 @@ def _parser() -> argparse.ArgumentParser:
     val.add_argument("--edges", type=Path, required=True, help="edge file (i j lines or JSON)")
     val.set_defaults(func=_cmd_validate)
 
-    rep = sub.add_parser("report", help="summary tables and figures of a study into reports/NAME/")
+    rep = sub.add_parser(
+        "report",
+        help="tables, statistics and figures of a study into reports/NAME/",
+        description="Render study NAME (docs/analysis.md): the papers' tables, statistics, "
+        "anytime performance and figures, as index.md, index.html, tables/ (CSV, Markdown, "
+        "LaTeX) and figures/ (PNG, SVG).",
+    )
     rep.add_argument("name", help="the study (experiment name) under --base")
-    rep.add_argument("--base", default=None, help="experiments folder (default: experiments/)")
-    rep.add_argument("--out", type=Path, default=Path("reports"), help="reports folder")
+    _base_arg(rep)
+    rep.add_argument(
+        "--out", type=Path, default=Path("reports"), help="reports folder (default: reports/)"
+    )
     rep.add_argument("--no-optima", action="store_true", help="do not look up certified optima")
+    rep.add_argument(
+        "--where",
+        default=None,
+        metavar="EXPR",
+        help="report only the runs for which EXPR holds, e.g. 'elitist_weight == 1' "
+        "(parameters by name; also instance_id, n, solver, part, seed, weight); "
+        "written to OUT/NAME/<EXPR>/",
+    )
+    rep.add_argument("--top", type=int, default=4, help="best settings per instance (default 4)")
+    rep.add_argument(
+        "--save-optima",
+        action="store_true",
+        help="store newly solved optima of committed instances in instances/optima.csv "
+        "(default: in the study's own optima.csv, leaving committed files alone)",
+    )
     rep.set_defaults(func=_cmd_report)
+
+    exp = sub.add_parser(
+        "export",
+        help="the run table and traces (parquet, csv) or IOHprofiler files of a study",
+        description="Export study NAME: --format parquet|csv writes runs.EXT (one row per run, "
+        "all fields but the edges and the trace) and traces.EXT (long format); --edges adds "
+        "edges.EXT; --format iohprofiler writes the files IOHanalyzer reads.",
+    )
+    exp.add_argument("name", help="the study (experiment name) under --base")
+    _base_arg(exp)
+    exp.add_argument("--format", dest="fmt", default="parquet", help="parquet, csv or iohprofiler")
+    exp.add_argument("--out", type=Path, default=None, help="folder (default exports/NAME/FORMAT/)")
+    exp.add_argument("--edges", action="store_true", help="also write the edge lists")
+    exp.set_defaults(func=_cmd_export)
 
     for name, (module, what) in FORWARDED.items():
         sub.add_parser(name, help=f"{what} ({module}); the rest of the line is passed on")
     return parser
+
+
+def _base_arg(p: argparse.ArgumentParser) -> None:
+    from mwt.store.files import BASE_ENV, experiments_base
+
+    p.add_argument(
+        "--base",
+        default=None,
+        help=f"experiments folder (default: ${BASE_ENV} or ./experiments: {experiments_base()})",
+    )
 
 
 def _input_args(p: argparse.ArgumentParser) -> None:
@@ -277,16 +325,44 @@ def _cmd_draw(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _cmd_report(args: argparse.Namespace) -> int:
-    from mwt.analysis import write_report
+def _study_base(name: str, base_arg: str | None) -> Path:
     from mwt.store.files import experiments_base
 
-    base = experiments_base(args.base)
-    if not (base / args.name).is_dir():
-        hint = "run it first: mwt run +experiment=..."
-        raise CliError(f"no study {args.name!r} under {base} ({hint})")
-    folder = write_report(args.name, base=base, out=args.out, optima=not args.no_optima)
-    print(f"wrote {folder}/README.md (summary.csv, summary.md, figures)")
+    base = experiments_base(base_arg)
+    if not (base / name).is_dir():
+        hint = "run it first: mwt run +experiment=..., or pass --base"
+        raise CliError(f"no study {name!r} under {base}/ ({hint})")
+    return base
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from mwt.analysis import write_report
+
+    base = _study_base(args.name, args.base)
+    folder = write_report(
+        args.name,
+        base=base,
+        out=args.out,
+        optima=not args.no_optima,
+        where=args.where,
+        save_optima=args.save_optima,
+        top=args.top,
+    )
+    print(f"wrote {folder}/index.md and index.html (tables/: CSV, Markdown, LaTeX; figures/)")
+    return EXIT_OK
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from mwt.analysis import export
+
+    base = _study_base(args.name, args.base)
+    files = export(args.name, fmt=args.fmt, base=base, out=args.out, edges=args.edges)
+    if not files:
+        raise CliError(f"study {args.name!r}: no run to export in format {args.fmt}")
+    shown = ", ".join(str(f) for f in files[:4]) + (
+        f" and {len(files) - 4} more" if len(files) > 4 else ""
+    )
+    print(f"wrote {shown}")
     return EXIT_OK
 
 

@@ -31,8 +31,6 @@ def trace_arrays(trace: Any) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]
     if not isinstance(trace, dict) or not trace:
         return None
     best = trace.get("best")
-    if best is None:
-        best = trace.get("best_weight")  # records written before the contract-2 names
     evals = trace.get("evaluations")
     if best is None or evals is None or len(best) == 0 or len(evals) != len(best):
         return None

@@ -104,7 +104,7 @@ def edge_table(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def _improvements(trace: dict) -> tuple[np.ndarray, np.ndarray] | None:
-    best = trace.get("best", trace.get("best_weight"))
+    best = trace.get("best")
     evals = trace.get("evaluations")
     if best is None or evals is None or len(best) == 0 or len(evals) != len(best):
         return None

@@ -46,6 +46,8 @@ def format_column(name: str, values: pd.Series, weight_cols: set[str] | None = N
         return ["" if _missing(v) else f"{float(v):,.{d}f}".replace(",", "") for v in values]
     if name.startswith("share") or name.endswith("share_pct") or name == "success_rate_pct":
         return ["" if _missing(v) else f"{float(v):.1f}" for v in values]
+    if "_pct_of_" in name:  # a ratio in percent, as Qin et al. print it: 159.19
+        return ["" if _missing(v) else f"{float(v):.2f}" for v in values]
     if name.endswith("_pct") or name.startswith("gap"):
         return ["" if _missing(v) else f"{float(v):.3f}" for v in values]
     if name in ("p", "p_holm", "p_value"):

@@ -428,11 +428,12 @@ def _v(v: object) -> str:
 def _ga_tables(
     doc: Document, ok: pd.DataFrame, opt: dict, plan: StudyPlan, base: pd.DataFrame, figs: Path
 ) -> None:
-    ex = ga_examples_table(ok, opt, part_keys=plan.part_keys, baselines=base)
+    order = [] if plan.empty else list(dict.fromkeys(plan.runs["instance_sha256"]))
+    ex = ga_examples_table(ok, opt, part_keys=plan.part_keys, baselines=base, order=order)
     if not ex.empty:
         doc.heading("GT and GMWT per example (Qin, Wang & Gong, §4)")
         cols = {"example": "example", "instance_id": "instance", "n": "n", "greedy": "GT"}
-        cols |= {"ga_best": "GMWT best", "greedy_pct_of_ga": "GT % of GMWT"}
+        cols |= {"ga_best": "GMWT best", "greedy_pct_of_ga_best": "GT % of GMWT"}
         cols |= {"ga_mean": "GMWT mean", "runs": "runs", "optimum": "optimum"}
         cols |= {"gap_greedy_pct": "GT gap %", "gap_ga_best_pct": "GMWT best gap %"}
         cols |= {"gap_ga_mean_pct": "GMWT mean gap %"}

@@ -114,6 +114,7 @@ def ga_examples_table(
     part_keys: dict[str, set[str]] | None = None,
     instances: dict[str, Any] | None = None,
     baselines: pd.DataFrame | None = None,
+    order: list[str] | None = None,
 ) -> pd.DataFrame:
     """Qin, Wang & Gong §4: GT against GMWT per example, with the optimum.
 
@@ -131,7 +132,10 @@ def ga_examples_table(
     if runs.empty:
         return pd.DataFrame()
     base = baselines if baselines is not None else baseline_weights(ok, instances)
-    order = list(dict.fromkeys(runs["instance_sha256"]))  # the config's order of examples
+    present = set(runs["instance_sha256"])
+    # Examples in the config's order (``order``: sha256 in plan order), as the paper numbers them.
+    order = [sha for sha in (order or []) if sha in present]
+    order += [sha for sha in dict.fromkeys(runs["instance_sha256"]) if sha not in order]
     rows = []
     for sha in order:
         mine = runs[runs["instance_sha256"] == sha]
@@ -151,7 +155,7 @@ def ga_examples_table(
                 "ga_best": best,
                 "ga_mean": mean,
                 "runs": len(mine),
-                "greedy_pct_of_ga": 100.0 * gt / best,
+                "greedy_pct_of_ga_best": 100.0 * gt / best,
                 "optimum": opt,
                 "gap_greedy_pct": _gap(gt, opt),
                 "gap_ga_best_pct": _gap(best, opt),
@@ -159,8 +163,6 @@ def ga_examples_table(
             }
         )
     out = pd.DataFrame(rows)
-    # Examples numbered by size, as in the paper (12 < 40 < 49 points would not be
-    # their order: they number Levcopoulos first). Keep the config's order instead.
     out.insert(0, "example", range(1, len(out) + 1))
     return out
 

@@ -63,10 +63,20 @@ def test_gap_to_optimum(study: Path) -> None:
 
 def test_report_files(study: Path, tmp_path: Path) -> None:
     folder = write_report("an", base=study, out=tmp_path, optima=False)
-    for name in ("summary.csv", "summary.md", "README.md", "boxplot.png", "convergence.png"):
+    for name in (
+        "tables/summary.csv",
+        "tables/summary.md",
+        "tables/summary.tex",
+        "index.md",
+        "index.html",
+        "README.md",
+        "figures/boxplot.png",
+        "figures/boxplot.svg",
+        "figures/convergence.png",
+    ):
         assert (folder / name).stat().st_size > 0, name
-    assert (folder / "boxplot.png").read_bytes()[:4] == b"\x89PNG"
-    assert "| instance_id |" in (folder / "summary.md").read_text()
+    assert (folder / "figures" / "boxplot.png").read_bytes()[:4] == b"\x89PNG"
+    assert "| instance | n |" in (folder / "tables" / "summary.md").read_text()
 
 
 def test_empty_study_is_a_clear_error(tmp_path: Path) -> None:
@@ -81,7 +91,7 @@ def test_report_cli(study: Path, tmp_path: Path) -> None:
     cmd = [sys.executable, "-m", "mwt.cli", "report", "an", "--base", str(study)]
     ok = subprocess.run([*cmd, "--out", str(tmp_path)], capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr
-    assert (tmp_path / "an" / "summary.csv").exists()
+    assert (tmp_path / "an" / "tables" / "summary.csv").exists()
     bad = subprocess.run(
         [sys.executable, "-m", "mwt.cli", "report", "missing", "--base", str(study)],
         capture_output=True,
@@ -105,7 +115,7 @@ def test_report_gaps_use_the_certified_optimum_of_generated_instances(study: Pat
     import pandas as pd
 
     folder = write_report("an", base=study, out=tmp_path)  # optima solved from study.yaml
-    table = pd.read_csv(folder / "summary.csv")
+    table = pd.read_csv(folder / "tables" / "summary.csv")
     assert table["optimum"].notna().all()
     assert (table["gap_best_pct"] >= 0).all()  # the exact optimum is <= every GA run
     assert (study / "an" / "optima.csv").exists()  # cached in the study, not in instances/

@@ -133,7 +133,9 @@ def write_iohprofiler(df: pd.DataFrame, folder: str | Path, *, suite: str = "mwt
     then one line per improvement of the best-so-far weight (minimised), at
     the cumulative evaluation count of the iteration that found it (the
     traces are per iteration, so an improvement is dated to the end of its
-    iteration). Runs without a trace with evaluations are skipped.
+    iteration), and a last line at the run's final evaluation, as ioh closes a
+    run (ioh prints that evaluation's own value, a trace only the best so
+    far). Runs without a trace with evaluations are skipped.
     Returns the JSON files written.
     """
     folder = Path(folder)
@@ -163,9 +165,11 @@ def write_iohprofiler(df: pd.DataFrame, folder: str | Path, *, suite: str = "mwt
                 if imp is None:
                     continue
                 evals, best = imp
+                total = int(max(int(rec.evaluations or 0), int(evals[-1])))
                 lines.append("evaluations raw_y")
                 lines += [f"{e} {b:.10f}" for e, b in zip(evals, best, strict=True)]
-                total = int(max(int(rec.evaluations or 0), int(evals[-1])))
+                if total > evals[-1]:  # ioh closes a run with its last evaluation
+                    lines.append(f"{total} {best[-1]:.10f}")
                 meta_runs.append(
                     {
                         "instance": 1,

@@ -196,6 +196,8 @@ def convergence(
     *,
     title: str = "",
     legend: str = "",
+    optima_col: str = "optimum",
+    ylabel: str = "gap to optimum (%)",
 ) -> list[Path] | None:
     """Median gap (percent, symmetric-log axis so that 0 shows) of the best-so-far
     weight against evaluations (log axis), with the interquartile band over the
@@ -206,7 +208,7 @@ def convergence(
     colors = _colors(labels)
     bands = {}
     for (iid, s), sub in runs.groupby(["instance_id", "setting"], sort=False):
-        b = convergence_bands(sub)
+        b = convergence_bands(sub, optima_col)
         if b is not None:
             bands[(iid, s)] = (b, len(sub))
     if not bands:
@@ -231,7 +233,7 @@ def convergence(
             ax.set_ylim(bottom=0)
         ax.set_title(iid, fontsize=9)
         ax.set_xlabel("evaluations", fontsize=8)
-        ax.set_ylabel("gap to optimum (%)", fontsize=8)
+        ax.set_ylabel(ylabel, fontsize=8)
         ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3, lw=0.5)
     for ax in list(axes.flat)[len(ids) :]:

@@ -242,8 +242,7 @@ def _document(
     cols |= {k: k for k in ("average", "median", "best", "worst", "std", "seconds")}
     cols |= {"optimum": "optimum", "gap_best_pct": "gap best %", "gap_avg_pct": "gap avg %"}
     cols |= {"hits": "hits"}
-    data = table.drop(columns=["instance_sha256"])
-    doc.table(Table("summary", "All settings", data, legend, cols, marks=_short))
+    doc.table(Table("summary", "All settings", table, legend, cols, marks=_short))
     return doc
 
 
@@ -680,8 +679,16 @@ def _anytime(
     for tag, sub in groups:
         stem = f"convergence_{tag}" if tag else "convergence"
         title = f"n = {tag[1:]}" if tag else ""
+        paths = plots.convergence(
+            sub,
+            figs / stem,
+            legend=legend,
+            title=title,
+            optima_col="reference",
+            ylabel="gap to optimum (%)" if has_optima else "gap to best found (%)",
+        )
         doc.figure(
-            plots.convergence(sub, figs / stem, legend=legend, title=title),
+            paths,
             "Convergence: median gap of the best-so-far weight over the seeds with the "
             "interquartile band" + (f", {title}" if title else ""),
         )

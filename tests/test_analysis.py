@@ -122,3 +122,23 @@ def test_report_gaps_use_the_certified_optimum_of_generated_instances(study: Pat
     for sha, opt in zip(table["instance_sha256"], table["optimum"], strict=True):
         runs = mwt.load_runs("an", base=study)
         assert runs[runs["instance_sha256"] == sha]["best_weight"].min() >= opt - 1e-9
+
+
+def test_gaps_survive_a_multirun_instance_sweep(tmp_path: Path) -> None:
+    """Each job of `-m instance.seed=1,2` plans one instance; study.yaml keeps only the
+    last job's config, so the report must read every job's config to find both."""
+    import pandas as pd
+    from runner_helpers import cli
+
+    from mwt.analysis import gaps, study_plan
+
+    args = ["-m", "name=sw", "solver=greedy", "instance=uniform", "instance.n=10"]
+    done = cli(tmp_path, [*args, "instance.seed=1,2"])
+    assert done.returncode == 0, done.stderr
+    plan = study_plan("sw", tmp_path)
+    assert len(plan.instances) == 2 and len(plan.runs) == 2
+    df = gaps("sw", base=tmp_path)
+    assert df["optimum"].notna().all() and (df["gap_pct"] >= -1e-9).all()
+    folder = write_report("sw", base=tmp_path, out=tmp_path / "rep")
+    table = pd.read_csv(folder / "tables" / "summary.csv")
+    assert table["optimum"].notna().all() and len(table) == 2

@@ -204,6 +204,9 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
                 "load_avg": round(load, 1),
                 "target": "<= 30 s, <= 2048 MB",
                 "met": m["wall_s"] <= 30 and m["peak_mb"] <= 2048,
+                # On a shared machine (load above the 2 cores) wall time is mostly
+                # waiting: the CPU time is the figure a free machine would show.
+                "met_cpu": m["cpu_s"] <= 30 and m["peak_mb"] <= 2048,
             }
         ],
     )

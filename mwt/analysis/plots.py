@@ -82,7 +82,8 @@ def _finish(
     cols = len({round(ax.get_position().x0, 4) for ax in fig.axes}) or 1
     lrows = -(-len(handles) // max(1, ncol)) if handles else 0
     legend_h = (0.15 + 0.17 * lrows + (0.2 if legend_title else 0.0)) if lrows else 0.0
-    top_h = 0.3 + (0.3 if title else 0.0)
+    two_lines = any("\n" in ax.get_title() for ax in fig.axes)
+    top_h = 0.3 + (0.3 if title else 0.0) + (0.15 if two_lines else 0.0)
     h = h0 + legend_h + top_h
     fig.set_size_inches(w, h)
     left_h = 0.85
@@ -185,7 +186,7 @@ def boxplot(
     if delaunay:
         handles.append(Line2D([], [], **DT_STYLE, label="Delaunay (DT)"))
     longest = max((len(s) for s in labels), default=1)
-    space = 0.45 + (0.05 * longest if len(labels) > 4 else 0.0)
+    space = 0.45 + (0.04 * longest if len(labels) > 4 else 0.0)
     _finish(fig, handles, title=title, legend_title=legend or None, ncol=3, xlabels=space)
     return save(fig, path)
 

@@ -36,13 +36,18 @@ def _missing(v: Any) -> bool:
     return v is None or (isinstance(v, float) and math.isnan(v)) or v is pd.NA
 
 
-def format_column(name: str, values: pd.Series, weight_cols: set[str] | None = None) -> list[str]:
+def format_column(
+    name: str,
+    values: pd.Series,
+    weight_cols: set[str] | None = None,
+    decimals: int | None = None,
+) -> list[str]:
     """The printed form of a column: weights with the table's decimals, gaps in
     percent with 3 decimals, shares with 1, p-values with 3 significant digits,
     seconds with :func:`format_seconds`, ERT as integers or ``inf``."""
     weight_cols = weight_cols or set()
     if name in weight_cols:
-        d = weight_decimals(values.dropna().astype(float))
+        d = weight_decimals(values.dropna().astype(float)) if decimals is None else decimals
         return ["" if _missing(v) else f"{float(v):,.{d}f}".replace(",", "") for v in values]
     if name.startswith("share") or name.endswith("share_pct") or name == "success_rate_pct":
         return ["" if _missing(v) else f"{float(v):.1f}" for v in values]
@@ -93,8 +98,16 @@ class Table:
         cols = {k: v for k, v in cols.items() if k in self.data.columns}
         weights = {c for c in cols if _WEIGHTS.match(c) or _WEIGHTS.match(cols[c])}
         weights |= {c for c in cols if c.startswith("weight_") or c.endswith("_weight")}
+        # One number of decimals for every weight of the table, decided by the weights
+        # themselves (not by a standard deviation, which may be small).
+        levels = [self.data[c].dropna() for c in weights if c != "std"]
+        values = pd.concat(levels) if levels else pd.Series(dtype=float)
+        d = weight_decimals(pd.to_numeric(values, errors="coerce").dropna())
         out = pd.DataFrame(
-            {cols[c]: format_column(c, self.data[c].reset_index(drop=True), weights) for c in cols}
+            {
+                cols[c]: format_column(c, self.data[c].reset_index(drop=True), weights, d)
+                for c in cols
+            }
         )
         if self.marks is not None and len(out):
             flagged = self.marks(self.data).reset_index(drop=True).fillna(False).astype(bool)

@@ -3,9 +3,10 @@
 
 use crate::convert::{edges_to_array, points_from_array, to_py_err};
 use mwt_core::aco::{
-    AcoInstance as CoreInstance, AcoParams, CandidateMode, Criterion, Heuristic, LocalSearch,
-    LocalSearchScope, Progress,
+    AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope,
+    Progress,
 };
+use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::{MwtError, Weight};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
@@ -31,7 +32,7 @@ impl PyAcoInstance {
     #[pyo3(signature = (points, candidates = "all"))]
     fn new(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, candidates: &str) -> PyResult<Self> {
         let ps = points_from_array(&points)?;
-        let mode = CandidateMode::parse(candidates).map_err(to_py_err)?;
+        let mode = CandidateSet::parse(candidates).map_err(to_py_err)?;
         let inner = py
             .detach(|| CoreInstance::new(ps, mode))
             .map_err(to_py_err)?;
@@ -161,6 +162,7 @@ impl PyAcoInstance {
         d.set_item("best", r.best_trace.into_pyarray(py))?;
         d.set_item("iteration_best", r.iteration_best_trace.into_pyarray(py))?;
         d.set_item("evaluations", r.evaluations_trace.into_pyarray(py))?;
+        d.set_item("seconds", r.seconds_trace.into_pyarray(py))?;
         d.set_item("n_evaluations", r.evaluations)?;
         d.set_item("cycles_done", r.cycles_done)?;
         d.set_item("best_cycle", r.best_cycle)?;
@@ -178,5 +180,5 @@ pub fn crossing_table_bytes(n: usize) -> PyResult<usize> {
     if n < 3 {
         return Err(PyValueError::new_err(format!("n must be >= 3, got {n}")));
     }
-    Ok(mwt_core::crossing::CrossingTable::bytes_for(n))
+    Ok(mwt_core::aco::crossing::CrossingTable::bytes_for(n))
 }

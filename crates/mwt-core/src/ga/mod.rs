@@ -26,15 +26,16 @@ pub mod params;
 pub mod selection;
 
 use crate::error::MwtResult;
-use crate::local_search::{flip_descent_mesh, FlipScratch};
-use crate::mesh::Mesh;
-use crate::points::{Edge, PointSet};
-use crate::weight::Weight;
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::Weight;
+use crate::triangulation::flips::LocalSearch;
+use crate::triangulation::flips::{flip_descent_mesh, FlipScratch};
+use crate::triangulation::mesh::Mesh;
 use adaptive::adaptive_probability;
 use crossover::{polygon_crossover, CrossoverOutcome, CrossoverScratch};
 use encoding::{Individual, PairIndex};
 use fitness::Lengths;
-use params::{GaParams, Init, LocalSearch};
+use params::{GaParams, Init};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use selection::{best_index, elitist_replace, worst_index, Selector};
@@ -55,6 +56,10 @@ pub struct Trace {
     pub crossovers: Vec<u64>,
     /// Flips performed by mutation in this generation.
     pub mutations: Vec<u64>,
+    /// Fitness evaluations up to the end of this generation.
+    pub evaluations: Vec<u64>,
+    /// Seconds since the run started, at the end of this generation.
+    pub seconds: Vec<f64>,
 }
 
 /// Why the run stopped.
@@ -98,18 +103,19 @@ pub struct GaResult {
     pub memory_bytes: usize,
 }
 
-/// Everything the operators share for one problem.
-pub struct Problem<'a> {
+/// One instance under one weight: the pair index and the fixed-point edge
+/// lengths that every operator of a run shares.
+pub struct GaInstance<'a> {
     pub ps: &'a PointSet,
     pub pairs: PairIndex,
     pub lengths: Lengths,
 }
 
-impl<'a> Problem<'a> {
+impl<'a> GaInstance<'a> {
     pub fn new(ps: &'a PointSet, w: Weight) -> Self {
         let pairs = PairIndex::new(ps.len());
         let lengths = Lengths::new(ps.points(), &pairs, w);
-        Problem { ps, pairs, lengths }
+        GaInstance { ps, pairs, lengths }
     }
     pub fn individual(&self, mesh: Mesh) -> Individual {
         let mut ind = Individual::from_mesh(mesh, &self.pairs);
@@ -121,15 +127,15 @@ impl<'a> Problem<'a> {
 
 /// The initial population (Algorithm 2, i).
 pub fn initial_population(
-    prob: &Problem,
+    prob: &GaInstance,
     p: &GaParams,
     rng: &mut Pcg64,
 ) -> MwtResult<Vec<Individual>> {
     let pts = prob.ps.points();
     let base = match p.init {
         Init::RandomInsertion => None,
-        Init::DelaunayFlips => Some(crate::delaunay::delaunay(prob.ps)?),
-        Init::GreedyNoise => Some(crate::greedy::greedy(prob.ps)),
+        Init::DelaunayFlips => Some(crate::triangulation::delaunay::delaunay(prob.ps)?),
+        Init::GreedyNoise => Some(crate::triangulation::greedy::greedy(prob.ps)),
     };
     let base = base
         .map(|es| Mesh::from_edges(prob.ps, es.as_slice()))
@@ -161,7 +167,15 @@ fn fittest(pop: &[Individual]) -> usize {
     b
 }
 
-fn record(trace: &mut Trace, pop: &[Individual], total: f64, crossovers: u64, mutations: u64) {
+/// Counters of one generation, for the trace.
+struct Tally {
+    crossovers: u64,
+    mutations: u64,
+    evaluations: u64,
+    seconds: f64,
+}
+
+fn record(trace: &mut Trace, pop: &[Individual], total: f64, t: Tally) {
     let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
     for ind in pop {
         lo = lo.min(ind.weight);
@@ -175,15 +189,17 @@ fn record(trace: &mut Trace, pop: &[Individual], total: f64, crossovers: u64, mu
     trace.best_fitness.push(total - lo);
     trace.worst_fitness.push(total - hi);
     trace.mean_fitness.push(total - mean);
-    trace.crossovers.push(crossovers);
-    trace.mutations.push(mutations);
+    trace.crossovers.push(t.crossovers);
+    trace.mutations.push(t.mutations);
+    trace.evaluations.push(t.evaluations);
+    trace.seconds.push(t.seconds);
 }
 
 /// Reused buffers of the operators.
 struct Operators {
     crossover: CrossoverScratch,
     flips: FlipScratch,
-    chosen: Vec<(crate::mesh::HalfEdge, Edge)>,
+    chosen: Vec<(crate::triangulation::mesh::HalfEdge, Edge)>,
 }
 
 /// Operations performed in one generation.
@@ -199,7 +215,7 @@ struct Counts {
 /// search, evaluation. `span` = (w_min, w_max) of the current population.
 #[allow(clippy::too_many_arguments)]
 fn breed(
-    prob: &Problem,
+    prob: &GaInstance,
     p: &GaParams,
     w: Weight,
     (p1, p2): (&Individual, &Individual),
@@ -293,12 +309,12 @@ pub fn run_observed(
     seed: u64,
     p: &GaParams,
     mut progress: impl FnMut(usize, usize, f64) -> bool,
-    mut observe: impl FnMut(usize, &[Individual], &Problem),
+    mut observe: impl FnMut(usize, &[Individual], &GaInstance),
 ) -> MwtResult<GaResult> {
     p.validate()?;
     let start = Instant::now();
     let mut rng = Pcg64::seed_from_u64(seed);
-    let prob = Problem::new(ps, w);
+    let prob = GaInstance::new(ps, w);
     let total = prob.lengths.total();
 
     let mut pop = initial_population(&prob, p, &mut rng)?;
@@ -310,7 +326,13 @@ pub fn run_observed(
     let mut next: Vec<Individual> = pop.clone();
     let mut evaluations = p.popsize as u64;
     let mut trace = Trace::default();
-    record(&mut trace, &pop[..p.popsize], total, 0, 0);
+    let tally0 = Tally {
+        crossovers: 0,
+        mutations: 0,
+        evaluations,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    record(&mut trace, &pop[..p.popsize], total, tally0);
     observe(0, &pop[..p.popsize], &prob);
 
     let mut weights: Vec<f64> = pop[..p.popsize].iter().map(|i| i.weight).collect();
@@ -359,13 +381,13 @@ pub fn run_observed(
             *wt = ind.weight;
         }
         generation += 1;
-        record(
-            &mut trace,
-            &pop[..p.popsize],
-            total,
-            counts.crossovers,
-            counts.mutations,
-        );
+        let tally = Tally {
+            crossovers: counts.crossovers,
+            mutations: counts.mutations,
+            evaluations,
+            seconds: start.elapsed().as_secs_f64(),
+        };
+        record(&mut trace, &pop[..p.popsize], total, tally);
         observe(generation, &pop[..p.popsize], &prob);
 
         // Termination (§2.6.2) and the optional budgets.

@@ -11,7 +11,7 @@
 //! may still be weakly simple (a vertex visited twice, a dangling edge).
 
 use crate::geometry::points::{Edge, Point};
-use crate::geometry::predicates::orient;
+use crate::geometry::predicates::{cmp_angle, orient};
 use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 
@@ -33,33 +33,11 @@ impl Face {
     }
 }
 
-/// Counter-clockwise angular order of directions p->a, p->b (exact), starting
-/// at direction +x.
-pub fn ccw_cmp(p: Point, a: Point, b: Point) -> Ordering {
-    let half = |q: Point| -> u8 {
-        if q.y > p.y || (q.y == p.y && q.x > p.x) {
-            0
-        } else {
-            1
-        }
-    };
-    let (ha, hb) = (half(a), half(b));
-    if ha != hb {
-        return ha.cmp(&hb);
-    }
-    // Same half-plane: a before b iff b is left of p->a.
-    match orient(p, a, b) {
-        Ordering::Greater => Ordering::Less,
-        Ordering::Less => Ordering::Greater,
-        Ordering::Equal => Ordering::Equal,
-    }
-}
-
 /// Is direction v->t strictly inside the counter-clockwise sector from v->a
 /// to v->b? `a == b` means the full turn minus that direction.
 pub fn in_ccw_sector(v: Point, a: Point, b: Point, t: Point) -> bool {
     if a == b {
-        return !(orient(v, a, t) == Ordering::Equal && ccw_cmp(v, a, t) == Ordering::Equal);
+        return !(orient(v, a, t) == Ordering::Equal && cmp_angle(v, a, t) == Ordering::Equal);
     }
     if orient(v, a, b) == Ordering::Greater {
         orient(v, a, t) == Ordering::Greater && orient(v, t, b) == Ordering::Greater
@@ -158,7 +136,7 @@ pub fn skeleton_faces(
     let mut pos = vec![0usize; 2 * certain.len()];
     for v in 0..n {
         let row = &mut out[out_start[v]..out_start[v + 1]];
-        row.sort_by(|&h1, &h2| ccw_cmp(pts[v], pts[head(h1)], pts[head(h2)]));
+        row.sort_by(|&h1, &h2| cmp_angle(pts[v], pts[head(h1)], pts[head(h2)]));
         for (k, &h) in row.iter().enumerate() {
             pos[h] = k;
         }

@@ -144,11 +144,51 @@ pub fn segments_conflict(
     )
 }
 
+/// 0 for directions in the upper half-plane [0, pi), 1 for [pi, 2 pi).
+/// Exact: the sign of a rounded f64 difference is the sign of the exact one.
+#[inline]
+fn half_plane(o: Point, p: Point) -> u8 {
+    let dy = p.y - o.y;
+    if dy > 0.0 || (dy == 0.0 && p.x > o.x) {
+        0
+    } else {
+        1
+    }
+}
+
+/// Exact counter-clockwise angular order of directions o->a and o->b,
+/// starting from the positive x axis. `Equal` iff the same direction.
+#[inline]
+pub fn cmp_angle(o: Point, a: Point, b: Point) -> Ordering {
+    half_plane(o, a)
+        .cmp(&half_plane(o, b))
+        .then_with(|| orient(o, b, a))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     fn p(x: f64, y: f64) -> Point {
         Point { x, y }
+    }
+    #[test]
+    fn angular_order_starts_at_the_positive_x_axis() {
+        let o = p(0.5, 0.5);
+        let ccw = [
+            p(1.5, 0.5),
+            p(1.5, 1.5),
+            p(0.5, 1.5),
+            p(-0.5, 0.5),
+            p(0.5, -0.5),
+            p(1.5, -0.5),
+        ];
+        for (i, &a) in ccw.iter().enumerate() {
+            for (j, &b) in ccw.iter().enumerate() {
+                assert_eq!(cmp_angle(o, a, b), i.cmp(&j), "{i} vs {j}");
+            }
+        }
+        // Same direction, another distance: equal.
+        assert_eq!(cmp_angle(o, p(2.5, 2.5), p(1.5, 1.5)), Ordering::Equal);
     }
     #[test]
     fn relations() {

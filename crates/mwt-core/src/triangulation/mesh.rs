@@ -17,7 +17,7 @@
 use crate::error::{MwtError, MwtResult};
 use crate::geometry::hull::convex_hull;
 use crate::geometry::points::{Edge, Point, PointSet};
-use crate::geometry::predicates::orient;
+use crate::geometry::predicates::{cmp_angle, orient};
 use crate::triangulation::incidence::Incidence;
 use std::cmp::Ordering;
 
@@ -83,22 +83,6 @@ pub struct Mesh {
     out: Vec<u32>,
 }
 
-/// Angular order of directions around a centre, counter-clockwise starting
-/// at the positive x axis. Exact: half-plane by coordinate comparison, then
-/// the orientation predicate.
-fn angular_cmp(c: Point, a: Point, b: Point) -> Ordering {
-    let upper = |p: Point| p.y > c.y || (p.y == c.y && p.x > c.x);
-    match (upper(a), upper(b)) {
-        (true, false) => Ordering::Less,
-        (false, true) => Ordering::Greater,
-        _ => match orient(c, a, b) {
-            Ordering::Greater => Ordering::Less,
-            Ordering::Less => Ordering::Greater,
-            Ordering::Equal => Ordering::Equal,
-        },
-    }
-}
-
 impl Mesh {
     /// Build from the edge list of a triangulation of `ps`'s convex hull.
     ///
@@ -140,7 +124,7 @@ impl Mesh {
                 return Err(MwtError::Invalid(format!("point {v} has no edge")));
             }
             s.sort_unstable_by(|&a, &b| {
-                angular_cmp(pts[v], pts[a as usize], pts[b as usize]).then(a.cmp(&b))
+                cmp_angle(pts[v], pts[a as usize], pts[b as usize]).then(a.cmp(&b))
             });
             for w in s.windows(2) {
                 if w[0] == w[1] {
@@ -149,7 +133,7 @@ impl Mesh {
                         w[0]
                     )));
                 }
-                if angular_cmp(pts[v], pts[w[0] as usize], pts[w[1] as usize]) == Ordering::Equal {
+                if cmp_angle(pts[v], pts[w[0] as usize], pts[w[1] as usize]) == Ordering::Equal {
                     return Err(MwtError::Invalid(format!(
                         "edges ({v}, {}) and ({v}, {}) overlap",
                         w[0], w[1]

@@ -65,7 +65,7 @@ use crate::geometry::hull_filter::hull_of_filtered;
 use crate::geometry::points::{Edge, Point, PointSet};
 use crate::geometry::predicates::SegmentRelation;
 use crate::geometry::predicates::{
-    orient, orient_value, point_in_segment_interior, segment_relation,
+    cmp_angle, orient_value, point_in_segment_interior, segment_relation,
 };
 use crate::geometry::weight::Neumaier;
 use crate::index::segment_grid::SegmentGrid;
@@ -297,25 +297,6 @@ impl Problems {
         }
         self.list
     }
-}
-
-/// 0 for directions in the upper half-plane [0, pi), 1 for [pi, 2 pi).
-/// Exact: the sign of a rounded f64 difference is the sign of the exact one.
-#[inline]
-fn half(o: Point, p: Point) -> u8 {
-    let dy = p.y - o.y;
-    if dy > 0.0 || (dy == 0.0 && p.x > o.x) {
-        0
-    } else {
-        1
-    }
-}
-
-/// Exact counter-clockwise angular order of directions o->a and o->b,
-/// starting from the positive x axis. `Equal` iff the same direction.
-#[inline]
-pub fn cmp_angle(o: Point, a: Point, b: Point) -> Ordering {
-    half(o, a).cmp(&half(o, b)).then_with(|| orient(o, b, a))
 }
 
 /// Of two points in the same direction from `o`, is `a` nearer than `b`? Exact.

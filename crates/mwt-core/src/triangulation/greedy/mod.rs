@@ -55,10 +55,11 @@ pub mod bucket_queue;
 use crate::geometry::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
 use crate::geometry::hull_filter::hull_of_filtered;
 use crate::geometry::points::{Edge, Point, PointSet};
-use crate::geometry::predicates::{orient, point_in_segment_interior, segments_conflict};
+use crate::geometry::predicates::{
+    cmp_angle, orient, point_in_segment_interior, segments_conflict,
+};
 use crate::index::segment_grid::SegmentGrid;
 use crate::triangulation::greedy::bucket_queue::BucketQueue;
-use crate::triangulation::validate::cmp_angle;
 use std::cmp::Ordering;
 
 /// Exact GT order of pairs (a < b in each): squared length, then (a, b).

@@ -20,12 +20,6 @@ class ValidationReport:
     expected_edges: int
     problems: list[str] = field(default_factory=list)
 
-    def raise_if_invalid(self) -> None:
-        if not self.valid:
-            shown = "; ".join(self.problems[:5])
-            more = f" (+{len(self.problems) - 5} more)" if len(self.problems) > 5 else ""
-            raise ValueError(f"invalid triangulation: {shown}{more}")
-
 
 def validate(points: np.ndarray, edges: np.ndarray) -> ValidationReport:
     """Check that ``edges`` triangulate ``points`` using exact predicates.

@@ -8,7 +8,6 @@
 //! (weight - lower_bound) / weight.
 
 use crate::geometry::points::{Edge, Point};
-use crate::geometry::weight::Weight;
 
 #[derive(Debug, Clone, Default)]
 pub struct Certificate {
@@ -59,10 +58,4 @@ pub fn check_triangulation(
         ));
     }
     Ok(())
-}
-
-/// Does `weight` stay within rounding of (or below) a reference triangulation's weight?
-pub fn not_above(weight: f64, reference_edges: &[Edge], pts: &[Point], w: Weight) -> bool {
-    let r = crate::geometry::weight::total_weight(pts, reference_edges, w);
-    weight <= r * (1.0 + 1e-12)
 }

@@ -29,7 +29,7 @@ use crate::geometry::weight::{total_weight, Weight};
 use crate::index::range_grid::RangeGrid;
 use candidates::{candidate_edges, CandidateMode};
 pub use certificate::Certificate;
-use precise::{weight_dd, Dd};
+use precise::weight_dd;
 use std::time::{Duration, Instant};
 
 /// Options of the exact solver.
@@ -176,9 +176,4 @@ pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Ex
         certificate: cert,
         skeleton: certain,
     })
-}
-
-/// Sum of `edges`' weights as a double-double (for tests comparing optima).
-pub fn weight_dd_of(ps: &PointSet, edges: &[Edge], w: Weight) -> Dd {
-    precise::sum_dd(edges.iter().map(|e| weight_dd(w, ps.p(e.a()), ps.p(e.b()))))
 }

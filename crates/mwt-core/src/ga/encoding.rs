@@ -88,9 +88,6 @@ impl EdgeBits {
     pub fn clear(&mut self, k: usize) {
         self.words[k >> 6] &= !(1 << (k & 63));
     }
-    pub fn clear_all(&mut self) {
-        self.words.fill(0);
-    }
     #[inline]
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()

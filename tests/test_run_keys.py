@@ -2,7 +2,8 @@
 both papers' smoke studies) have the same run keys and resolved parameters
 as before the solver-contract redesign of issue 10
 (tests/golden/i10_run_keys.json, computed on that tree), so stored records
-keep their keys."""
+keep their keys. The smoke studies have since gained baseline parts; for
+them ``solvers`` names the solvers whose runs the pinned set holds."""
 
 from __future__ import annotations
 
@@ -22,9 +23,10 @@ PINNED = json.loads((Path(__file__).parent / "golden" / "i10_run_keys.json").rea
 def test_run_keys_are_those_of_records_made_before(tmp_path, study) -> None:  # type: ignore[no-untyped-def]
     want = PINNED[study]
     plan = build_plan(compose_study(tmp_path, want["overrides"]))
-    keys = [r.key for r in plan.runs]
+    runs = [r for r in plan.runs if r.solver in want.get("solvers", [r.solver])]
+    keys = [r.key for r in runs]
     assert len(keys) == want["n_runs"]
-    first = plan.runs[0]
+    first = runs[0]
     assert first.params == want["first"]["params"]
     assert {k: type(v).__name__ for k, v in first.params.items()} == {
         k: type(v).__name__ for k, v in want["first"]["params"].items()

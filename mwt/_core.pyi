@@ -41,8 +41,8 @@ def ga_solve(
     local_search: str,
     time_limit: float | None,
     target_weight: float | None,
+    progress_every: int,
     progress: Callable[[int, int, float], object] | None = None,
-    progress_interval: float = 0.1,
 ) -> dict[str, Any]: ...
 
 class AcoInstance:

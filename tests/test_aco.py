@@ -205,16 +205,15 @@ def test_bad_seed() -> None:
         mwt.solve(uniform(10, 0), "aco", seed=-1, **FAST)
 
 
-def test_rho_one_is_allowed_and_core_checks_ranges_too() -> None:
+def test_rho_one_is_allowed_and_the_core_rejects_an_unknown_weight() -> None:
+    # Parameter ranges are checked once, at the Python boundary (see
+    # test_bad_parameters_name_the_field); the binding still converts names.
     assert mwt.solve(uniform(15, 0), "aco", seed=0, rho=1.0, **FAST).valid
     inst = aco_instance(uniform(15, 0))
     kw = {f: getattr(AcoParams(), f) for f in AcoParams.__dataclass_fields__}
     kw.pop("candidates")
-    kw.update(rho=2.0)
-    with pytest.raises(ValueError, match="rho"):
-        inst.run("squared", 0, **kw)
     with pytest.raises(ValueError, match="weight"):
-        inst.run("manhattan", 0, **{**kw, "rho": 0.5})
+        inst.run("manhattan", 0, **kw)
 
 
 def test_bad_points_rejected() -> None:

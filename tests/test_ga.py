@@ -47,9 +47,9 @@ def test_valid_result_and_trace(pts40: np.ndarray) -> None:
     assert np.all(t["population_mean"] >= best)
     assert t["evaluations"][0] == 20 and t["evaluations"][-1] == r.evaluations
     assert np.all(np.diff(t["evaluations"]) >= 0) and np.all(np.diff(t["seconds"]) >= 0)
-    # The core re-sums the best canonically: bitwise the facade's total; the
-    # trace holds the exact fixed-point weight converted to f64 (an ulp off).
-    assert r.weight == r.info["core_weight"]
+    # The trace holds the exact fixed-point weight converted to f64 (an ulp
+    # off the canonical sum; crates/mwt-core/tests/ga.rs checks the core's
+    # weight is bitwise the canonical total).
     assert abs(best[-1] - r.weight) <= 1e-13 * r.weight
     assert t["crossovers"][0] == 0 and t["crossovers"][1:].sum() > 0
     assert t["mutations"][1:].sum() > 0

@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 
 from mwt import _core
-from mwt.solvers import protocol
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -189,28 +188,8 @@ def _run(
             progress_every=int(p.progress_every),
             progress=callback,
         )
-    best = out["best"]
-    return {
-        "edges": out["edges"],
-        "trace": protocol.trace(
-            iteration=np.arange(1, len(best) + 1),
-            evaluations=out["evaluations"],
-            seconds=out["seconds"],
-            best=best,
-            iteration_best=out["iteration_best"],
-        ),
-        "evaluations": int(out["n_evaluations"]),
-        "info": {
-            "stop_reason": protocol.stop_reason(str(out["stop_reason"])),
-            "iterations": int(out["cycles_done"]),
-            "tau0": float(out["tau0"]),
-            "best_iteration": int(out["best_cycle"]),
-            "completions": int(out["completions"]),
-            "select_point_calls": int(out["select_point_calls"]),
-            "n_candidates": int(inst.n_candidates),
-            "n_start_edges": int(inst.n_start_edges),
-        },
-    }
+    out["info"].update(n_candidates=int(inst.n_candidates), n_start_edges=int(inst.n_start_edges))
+    return out
 
 
 register(SolverSpec("aco", AcoParams, _run, True, "ACO-MWT ant system (Dorzán et al.)", version=1))

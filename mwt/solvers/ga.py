@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 
 from mwt import _core
-from mwt.solvers import protocol
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -149,31 +148,10 @@ def run_ga(
             local_search=p.local_search,
             time_limit=p.time_limit,
             target_weight=p.target_weight,
+            progress_every=10,
             progress=callback,
         )
-    t = out["trace"]
-    return {
-        "edges": out["edges"],
-        # Row 0 is the initial population (generation 0). With the elitist rule
-        # (section 2.3) the population's best is the best so far.
-        "trace": protocol.trace(
-            iteration=np.arange(len(t["best_weight"])),
-            evaluations=t["evaluations"],
-            seconds=t["seconds"],
-            best=np.minimum.accumulate(t["best_weight"]),
-            population_mean=t["mean_weight"],
-            population_worst=t["worst_weight"],
-            crossovers=t["crossovers"],
-            mutations=t["mutations"],
-        ),
-        "evaluations": out["evaluations"],
-        "info": {
-            "stop_reason": protocol.stop_reason(str(out["stop"])),
-            "iterations": int(out["generations"]),
-            "memory_bytes": out["memory_bytes"],
-            "core_weight": out["weight"],
-        },
-    }
+    return out
 
 
 register(

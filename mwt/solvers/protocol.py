@@ -1,5 +1,7 @@
 """One result vocabulary for every solver: stop reasons, trace and info names.
 
+The core builds every iterative solver's result in one place
+(``crates/mwt-core/src/protocol.rs``, ``Monitor``), under these names.
 Every solver's ``Result.trace`` is a dict of equal-length arrays, one entry
 per iteration (an ACO cycle, a GA generation, an annealing step):
 
@@ -14,6 +16,14 @@ per iteration (an ACO cycle, a GA generation, an annealing step):
 plus the solver's own series under documented names (:data:`EXTRA_SERIES`).
 ``Result.info["stop_reason"]`` is one of :data:`STOP_REASONS` and
 ``info["iterations"]`` the number of iterations done.
+
+Progress and cancel, the same for every solver: the core reports every
+``progress_every`` iterations and after the last one; at each report the
+binding looks for Ctrl-C and calls the ``progress`` callback
+``(done, total, best)``. A callback returning False stops the run there
+(``stop_reason == "cancelled"``, the best so far is the result); Ctrl-C
+stops it there too and raises :class:`SolverInterrupted`, which carries that
+result.
 """
 
 from __future__ import annotations
@@ -45,39 +55,26 @@ EXTRA_SERIES: dict[str, tuple[str, ...]] = {
     "hc": ("current",),
 }
 
-# The core's own stop names, mapped to the shared vocabulary.
-_CORE_STOP = {
-    "cycles": "iterations",
-    "generations": "iterations",
-    "target_weight": "target",
-}
+
+class SolverInterrupted(KeyboardInterrupt):
+    """Ctrl-C stopped a solver at the end of an iteration; ``result`` holds
+    the best triangulation found so far (``info["stop_reason"] ==
+    "cancelled"``). A KeyboardInterrupt, so a study stops as before."""
+
+    def __init__(self, result: Any) -> None:
+        super().__init__(
+            f"{result.solver} interrupted after {result.info.get('iterations')} iterations"
+        )
+        self.result = result
 
 
-def stop_reason(core_name: str) -> str:
-    """The shared stop reason for a core's stop name (raises on an unknown one)."""
-    name = _CORE_STOP.get(core_name, core_name)
-    if name not in STOP_REASONS:
-        raise ValueError(f"unknown stop reason {core_name!r} from the core")
-    return name
-
-
-def trace(
-    *,
-    iteration: Any,
-    evaluations: Any,
-    seconds: Any,
-    best: Any,
-    **extras: Any,
-) -> dict[str, np.ndarray]:
-    """A trace dict in the shared layout; every series must have the same length."""
-    out = {
-        "iteration": np.asarray(iteration, dtype=np.int64),
-        "evaluations": np.asarray(evaluations, dtype=np.int64),
-        "seconds": np.asarray(seconds, dtype=np.float64),
-        "best": np.asarray(best, dtype=np.float64),
-    }
-    out.update({k: np.asarray(v) for k, v in extras.items()})
+def checked_trace(trace: dict[str, Any], solver: str) -> dict[str, np.ndarray]:
+    """The core's trace as arrays, checked: the shared series first, all of one length."""
+    if not trace:
+        return {}
+    out = {k: np.asarray(v) for k, v in trace.items()}
+    missing = [k for k in TRACE_SERIES if k not in out]
     lengths = {k: len(v) for k, v in out.items()}
-    if len(set(lengths.values())) > 1:
-        raise ValueError(f"trace series of different lengths: {lengths}")
+    if missing or len(set(lengths.values())) > 1:
+        raise ValueError(f"{solver}: malformed trace (missing {missing}, lengths {lengths})")
     return out

@@ -13,6 +13,7 @@ import numpy as np
 from mwt import _core
 from mwt.arrays import as_points
 from mwt.result import Result
+from mwt.solvers import protocol
 from mwt.validation import validate
 
 # A solver core: (points, weight, seed, params, progress) -> dict with at least
@@ -81,7 +82,7 @@ class SolverSpec:
         edges = np.ascontiguousarray(out["edges"], dtype=np.int32)
         report = validate(pts, edges)
         total = _core.total_weight(pts, edges.astype(np.int64), weight)
-        return Result(
+        result = Result(
             solver=self.name,
             weight_type=weight,
             weight=float(total),
@@ -90,10 +91,13 @@ class SolverSpec:
             params=dataclasses.asdict(p),
             seed=seed,
             validation=report,
-            trace=out.get("trace", {}),
+            trace=protocol.checked_trace(out.get("trace", {}), self.name),
             evaluations=int(out.get("evaluations", 1)),
             info=out.get("info", {}),
         )
+        if out.get("interrupted"):
+            raise protocol.SolverInterrupted(result)
+        return result
 
 
 SOLVERS: dict[str, SolverSpec] = {}

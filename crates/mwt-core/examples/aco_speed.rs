@@ -1,6 +1,7 @@
 //! Quick timing of the ACO pieces: `cargo run --release --example aco_speed -- 160`.
 use mwt_core::aco::crossing::CrossingTable;
 use mwt_core::aco::{AcoInstance, AcoParams, CandidateSet, Criterion};
+use mwt_core::protocol::Value;
 use mwt_core::{Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -78,13 +79,16 @@ fn main() {
         ..AcoParams::default()
     };
     let t = Instant::now();
-    let r = inst.run(&p, Weight::Squared, 1, &mut |_| true).unwrap();
+    let r = inst.run(&p, Weight::Squared, 1, &mut |_| true);
     let s = t.elapsed().as_secs_f64();
     println!(
         "run C=200 K=50: {:.3} s ({:.1} us/ant), best {:.0}, select_point calls/ant {:.1}",
         s,
         s / (cycles * 50) as f64 * 1e6,
         r.weight,
-        r.select_point_calls as f64 / r.evaluations as f64
+        match r.info("select_point_calls") {
+            Some(Value::U64(c)) => c as f64 / r.evaluations as f64,
+            _ => f64::NAN,
+        }
     );
 }

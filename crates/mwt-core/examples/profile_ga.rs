@@ -3,6 +3,7 @@
 //! [0, 1000]^2, popsize 50; env PC, C1, PM, C2 override the probabilities.
 
 use mwt_core::ga::params::GaParams;
+use mwt_core::protocol::Column;
 use mwt_core::{Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -36,13 +37,17 @@ fn main() {
         ..GaParams::default()
     };
     let t = std::time::Instant::now();
-    let r = mwt_core::ga::run(&ps, Weight::Euclidean, 1, &p, |_, _, _| true).expect("valid params");
+    let r = mwt_core::ga::run(&ps, Weight::Euclidean, 1, &p, &mut |_| true).expect("valid params");
     let s = t.elapsed().as_secs_f64();
+    let sum = |name: &str| match r.trace.extra(name) {
+        Some(Column::U64(v)) => v.iter().sum::<u64>(),
+        _ => 0,
+    };
     println!(
         "n={n}: {:.0} gen/s wall, best {:.3}, {} flips, {} exchanges",
-        r.generations as f64 / s,
+        r.iterations as f64 / s,
         r.weight,
-        r.trace.mutations.iter().sum::<u64>(),
-        r.trace.crossovers.iter().sum::<u64>()
+        sum("mutations"),
+        sum("crossovers")
     );
 }

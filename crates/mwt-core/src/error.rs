@@ -75,27 +75,4 @@ impl MwtError {
             message: message.into(),
         }
     }
-
-    /// The optional stops every metaheuristic shares: `time_limit` > 0
-    /// seconds, and a `target_weight` that is a number.
-    pub fn check_optional_stops(
-        time_limit: Option<f64>,
-        target_weight: Option<f64>,
-    ) -> MwtResult<()> {
-        if let Some(t) = time_limit {
-            if t.is_nan() || t <= 0.0 {
-                return Err(MwtError::param(
-                    "time_limit",
-                    format!("must be > 0 seconds, got {t}"),
-                ));
-            }
-        }
-        if target_weight.is_some_and(f64::is_nan) {
-            return Err(MwtError::param(
-                "target_weight",
-                "must be a number, got NaN",
-            ));
-        }
-        Ok(())
-    }
 }

@@ -14,6 +14,7 @@
 pub mod error;
 pub mod geometry;
 pub mod index;
+pub mod protocol;
 pub mod triangulation;
 
 // Solvers: one folder each.

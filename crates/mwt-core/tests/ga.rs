@@ -6,6 +6,7 @@ use mwt_core::ga::mutation::try_flip;
 use mwt_core::ga::params::{GaParams, Init, MutationMode, Selection};
 use mwt_core::ga::{init, run, run_observed, GaInstance};
 use mwt_core::geometry::weight::total_weight;
+use mwt_core::protocol::{Column, StopReason};
 use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::triangulation::mesh::HalfEdge;
 use mwt_core::{Edge, Point, PointSet, Weight};
@@ -233,38 +234,55 @@ fn every_string_valid_and_elitist() {
             p.selection = Selection::Rank;
         }
         let mut seen = 0;
+        let mut population_best = Vec::new();
         let r = run_observed(
             &ps,
             Weight::Euclidean,
             7,
             &p,
-            |_, _, _| true,
+            &mut |_| true,
             |_, pop, prob| {
                 assert_eq!(pop.len(), 11);
                 for ind in pop {
                     check_individual(ind, prob);
                 }
+                population_best.push(pop.iter().map(|i| i.weight).fold(f64::INFINITY, f64::min));
                 seen += 1;
             },
         )
         .unwrap();
         assert_eq!(seen, p.generations + 1);
-        let t = &r.trace;
-        assert_eq!(t.best_weight.len(), p.generations + 1);
-        for g in 1..t.best_weight.len() {
+        for g in 1..population_best.len() {
             assert!(
-                t.best_weight[g] <= t.best_weight[g - 1],
+                population_best[g] <= population_best[g - 1],
                 "elitism broken at {g}"
             );
-            let tol = 1e-12 * t.mean_weight[g];
-            assert!(t.worst_weight[g] + tol >= t.mean_weight[g]);
-            assert!(t.mean_weight[g] + tol >= t.best_weight[g]);
         }
-        let last = *t.best_weight.last().unwrap();
+        let t = &r.trace;
+        assert_eq!(
+            t.best, population_best,
+            "the population's best is the best so far"
+        );
+        assert_eq!(t.iteration, (0..=p.generations as u64).collect::<Vec<_>>());
+        let (Some(Column::F64(mean)), Some(Column::F64(worst))) =
+            (t.extra("population_mean"), t.extra("population_worst"))
+        else {
+            panic!("population series missing")
+        };
+        for g in 0..t.best.len() {
+            let tol = 1e-12 * mean[g];
+            assert!(worst[g] + tol >= mean[g]);
+            assert!(mean[g] + tol >= t.best[g]);
+        }
+        let last = *t.best.last().unwrap();
         assert!((r.weight - last).abs() <= 1e-13 * last);
-        assert!(t.crossovers.iter().sum::<u64>() > 0);
-        assert!(t.mutations.iter().sum::<u64>() > 0);
-        assert!(r.weight < t.best_weight[0] || init == Init::GreedyNoise);
+        for name in ["crossovers", "mutations"] {
+            let Some(Column::U64(c)) = t.extra(name) else {
+                panic!("{name} missing")
+            };
+            assert!(c.iter().sum::<u64>() > 0, "{name}");
+        }
+        assert!(r.weight < t.best[0] || init == Init::GreedyNoise);
     }
 }
 
@@ -272,19 +290,14 @@ fn every_string_valid_and_elitist() {
 fn deterministic_per_seed() {
     let ps = random_points(30, 8);
     let p = params(Init::RandomInsertion);
-    let a = run(&ps, Weight::Squared, 42, &p, |_, _, _| true).unwrap();
-    let b = run(&ps, Weight::Squared, 42, &p, |_, _, _| true).unwrap();
-    let c = run(&ps, Weight::Squared, 43, &p, |_, _, _| true).unwrap();
+    let a = run(&ps, Weight::Squared, 42, &p, &mut |_| true).unwrap();
+    let b = run(&ps, Weight::Squared, 42, &p, &mut |_| true).unwrap();
+    let c = run(&ps, Weight::Squared, 43, &p, &mut |_| true).unwrap();
     assert_eq!(a.edges, b.edges);
     assert_eq!(a.weight.to_bits(), b.weight.to_bits());
     // Everything but the seconds is deterministic.
-    let timeless = |t: &mwt_core::ga::Trace| {
-        let mut t = t.clone();
-        t.seconds.clear();
-        t
-    };
-    assert_eq!(timeless(&a.trace), timeless(&b.trace));
-    assert_ne!(timeless(&a.trace), timeless(&c.trace));
+    assert_eq!(a.trace.timeless(), b.trace.timeless());
+    assert_ne!(a.trace.timeless(), c.trace.timeless());
     assert_eq!(
         a.weight.to_bits(),
         total_weight(ps.points(), &a.edges, Weight::Squared).to_bits()
@@ -297,17 +310,16 @@ fn termination_conditions() {
     let mut p = params(Init::DelaunayFlips);
     p.generations = 10_000;
     p.eps = Some(1.0); // f_max - f_min <= |f_max| holds at once
-    let r = run(&ps, Weight::Euclidean, 1, &p, |_, _, _| true).unwrap();
-    assert_eq!((r.generations, r.stop.name()), (1, "converged"));
+    let r = run(&ps, Weight::Euclidean, 1, &p, &mut |_| true).unwrap();
+    assert_eq!((r.iterations, r.stop_reason), (1, StopReason::Converged));
     p.eps = None;
     p.target_weight = Some(f64::INFINITY);
-    let r = run(&ps, Weight::Euclidean, 1, &p, |_, _, _| true).unwrap();
-    assert_eq!((r.generations, r.stop.name()), (1, "target_weight"));
+    let r = run(&ps, Weight::Euclidean, 1, &p, &mut |_| true).unwrap();
+    assert_eq!((r.iterations, r.stop_reason), (1, StopReason::Target));
     p.target_weight = None;
-    let r = run(&ps, Weight::Euclidean, 1, &p, |g, _, _| g < 5).unwrap();
-    assert_eq!((r.generations, r.stop.name()), (5, "cancelled"));
-    p.popsize = 1;
-    assert!(run(&ps, Weight::Euclidean, 1, &p, |_, _, _| true).is_err());
+    p.progress_every = 1;
+    let r = run(&ps, Weight::Euclidean, 1, &p, &mut |s| s.iteration < 5).unwrap();
+    assert_eq!((r.iterations, r.stop_reason), (5, StopReason::Cancelled));
 }
 
 /// Run the GA and check every string of every `every`-th generation.
@@ -318,7 +330,7 @@ fn run_checked(ps: &PointSet, p: &GaParams, seed: u64, every: usize) -> usize {
         Weight::Euclidean,
         seed,
         p,
-        |_, _, _| true,
+        &mut |_| true,
         |g, pop, prob| {
             if g % every == 0 {
                 for ind in pop {

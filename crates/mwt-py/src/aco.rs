@@ -1,14 +1,14 @@
 //! Binding of the ACO (mwt_core::aco): a Python class holding the
 //! per-instance precomputation, whose `run` releases the GIL.
 
-use crate::convert::{edges_to_array, points_from_array, to_py_err};
+use crate::convert::{points_from_array, to_py_err};
+use crate::protocol::{outcome_dict, run_observed};
 use mwt_core::aco::{
     AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope,
-    Progress,
 };
 use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::{MwtError, Weight};
-use numpy::{IntoPyArray, PyReadonlyArray2};
+use numpy::PyReadonlyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -76,9 +76,8 @@ impl PyAcoInstance {
         Ok(())
     }
 
-    /// One ACO run; see `mwt.solvers.aco.AcoParams` for the parameters.
-    /// `progress(cycle, cycles, best)` is called every `progress_every`
-    /// cycles (a false return stops the run).
+    /// One ACO run; see `mwt.solvers.aco` for the parameters and
+    /// `crate::protocol` for the progress callback and the result.
     #[pyo3(signature = (
         weight, seed, *, alpha, beta, rho, elitist, elitist_weight, criterion, ants, cycles,
         tau0, q, heuristic, local_search, local_search_scope, time_limit, target_weight,
@@ -129,48 +128,10 @@ impl PyAcoInstance {
             stagnation: stagnation.map(|s| count("stagnation", s)).transpose()?,
             progress_every: count("progress_every", progress_every)?,
         };
-        params.validate().map_err(to_py_err)?;
         let inst = self.inner.clone();
-        let mut failure: Option<PyErr> = None;
-        let run = py.detach(|| {
-            // Every progress_every cycles: take the GIL briefly for Ctrl-C and the callback.
-            let mut on_progress = |p: Progress| -> bool {
-                Python::attach(|py| {
-                    let outcome = py.check_signals().and_then(|()| match &progress {
-                        None => Ok(true),
-                        Some(cb) => {
-                            let r = cb.call1(py, (p.cycle, p.cycles, p.best))?;
-                            // None (no return) means go on.
-                            Ok(r.is_none(py) || r.is_truthy(py)?)
-                        }
-                    });
-                    outcome.unwrap_or_else(|e| {
-                        failure = Some(e);
-                        false
-                    })
-                })
-            };
-            inst.run(&params, w, seed, &mut on_progress)
-        });
-        if let Some(e) = failure {
-            return Err(e);
-        }
-        let r = run.map_err(to_py_err)?;
-        let d = PyDict::new(py);
-        d.set_item("edges", edges_to_array(py, &r.edges))?;
-        d.set_item("weight", r.weight)?;
-        d.set_item("best", r.best_trace.into_pyarray(py))?;
-        d.set_item("iteration_best", r.iteration_best_trace.into_pyarray(py))?;
-        d.set_item("evaluations", r.evaluations_trace.into_pyarray(py))?;
-        d.set_item("seconds", r.seconds_trace.into_pyarray(py))?;
-        d.set_item("n_evaluations", r.evaluations)?;
-        d.set_item("cycles_done", r.cycles_done)?;
-        d.set_item("best_cycle", r.best_cycle)?;
-        d.set_item("tau0", r.tau0)?;
-        d.set_item("stop_reason", r.stop_reason.name())?;
-        d.set_item("completions", r.completions)?;
-        d.set_item("select_point_calls", r.select_point_calls)?;
-        Ok(d)
+        let (outcome, interrupted) =
+            run_observed(py, progress, |report| inst.run(&params, w, seed, report))?;
+        outcome_dict(py, outcome, interrupted)
     }
 }
 

@@ -7,6 +7,7 @@ mod exact;
 mod ga;
 mod general_position;
 mod greedy;
+mod protocol;
 mod validate;
 
 use convert::{edges_from_array, edges_to_array, points_from_array, to_py_err};

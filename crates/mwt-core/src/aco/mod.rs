@@ -27,6 +27,7 @@ pub mod select_point;
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Neumaier, Weight};
+use crate::protocol::{Column, Monitor, Outcome, Progress, StopReason, Value};
 use crate::triangulation::flips::flip_descent;
 use crate::triangulation::flips::LocalSearch;
 use build_solution::{
@@ -37,7 +38,6 @@ pub use params::{AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope
 use pheromone::{heuristic_values, update_trails, Pheromone};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
-use std::time::Instant;
 
 /// k of the `local` candidate set (k nearest neighbours, plus Delaunay).
 pub const LOCAL_K: usize = 10;
@@ -49,63 +49,6 @@ pub struct AcoInstance {
     graph: ConstructionGraph,
     init: AntState,
     mode: CandidateSet,
-}
-
-/// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StopReason {
-    Cycles,
-    TimeLimit,
-    Target,
-    Stagnation,
-    /// The progress callback asked to stop.
-    Cancelled,
-}
-
-impl StopReason {
-    pub fn name(self) -> &'static str {
-        match self {
-            StopReason::Cycles => "cycles",
-            StopReason::TimeLimit => "time_limit",
-            StopReason::Target => "target_weight",
-            StopReason::Stagnation => "stagnation",
-            StopReason::Cancelled => "cancelled",
-        }
-    }
-}
-
-/// What the progress callback sees every `progress_every` cycles.
-#[derive(Debug, Clone, Copy)]
-pub struct Progress {
-    pub cycle: usize,
-    pub cycles: usize,
-    pub best: f64,
-}
-
-/// The outcome of one run.
-#[derive(Debug, Clone)]
-pub struct AcoRun {
-    /// Best-so-far triangulation, sorted edges.
-    pub edges: Vec<Edge>,
-    /// Its weight (bitwise equal to `total_weight(edges)`).
-    pub weight: f64,
-    /// Best-so-far weight after each cycle.
-    pub best_trace: Vec<f64>,
-    /// Iteration-best weight of each cycle.
-    pub iteration_best_trace: Vec<f64>,
-    /// Solutions evaluated up to the end of each cycle.
-    pub evaluations_trace: Vec<u64>,
-    /// Seconds since the run started, at the end of each cycle.
-    pub seconds_trace: Vec<f64>,
-    pub evaluations: u64,
-    pub cycles_done: usize,
-    /// Cycle (1-based) in which the best was found.
-    pub best_cycle: usize,
-    pub tau0: f64,
-    pub stop_reason: StopReason,
-    /// Ants completed by the constrained Delaunay fallback (restricted candidates).
-    pub completions: u64,
-    pub select_point_calls: u64,
 }
 
 impl AcoInstance {
@@ -217,56 +160,29 @@ impl AcoInstance {
         }
     }
 
-    /// One run of Algorithm 1. `progress` is called every
-    /// `params.progress_every` cycles and after the last; returning false stops
-    /// the run (reason `Cancelled`).
+    /// One run of Algorithm 1 (its stop rules and progress reports are the
+    /// [`Monitor`]'s, see [`crate::protocol`]).
     pub fn run(
         &self,
         params: &AcoParams,
         weight: Weight,
         seed: u64,
-        progress: &mut dyn FnMut(Progress) -> bool,
-    ) -> MwtResult<AcoRun> {
-        params.validate()?;
-        let t0 = Instant::now();
+        progress: Progress<'_>,
+    ) -> Outcome {
+        params.debug_check();
+        let mut monitor = Monitor::start(params.budget(), progress);
         let mut colony = Colony::new(self, params, weight, seed);
-        let mut stop = StopReason::Cycles;
-        for cycle in 1..=params.cycles {
+        let stop = loop {
             colony.construct_solutions();
             colony.daemon_actions();
-            colony.update_statistics(cycle);
+            colony.update_statistics();
             colony.update_trails();
-            colony.seconds_trace.push(t0.elapsed().as_secs_f64());
-            let best = colony.best.weight;
-            if params.target_weight.is_some_and(|t| best <= t) {
-                stop = StopReason::Target;
-            } else if params
-                .stagnation
-                .is_some_and(|s| cycle - colony.best_cycle >= s)
+            if let Some(stop) = monitor.end_iteration(colony.evaluations, colony.best.weight, false)
             {
-                stop = StopReason::Stagnation;
-            } else if params
-                .time_limit
-                .is_some_and(|t| t0.elapsed().as_secs_f64() >= t)
-            {
-                stop = StopReason::TimeLimit;
+                break stop;
             }
-            let last = stop != StopReason::Cycles || cycle == params.cycles;
-            if cycle % params.progress_every == 0 || last {
-                let go_on = progress(Progress {
-                    cycle,
-                    cycles: params.cycles,
-                    best,
-                });
-                if !go_on && !last {
-                    stop = StopReason::Cancelled;
-                }
-            }
-            if stop != StopReason::Cycles {
-                break;
-            }
-        }
-        Ok(colony.finish(stop))
+        };
+        colony.finish(monitor, stop)
     }
 }
 
@@ -282,11 +198,7 @@ struct Colony<'a> {
     scratch: AntState,
     stats: BuildStats,
     best: AntSolution,
-    best_cycle: usize,
-    best_trace: Vec<f64>,
     iteration_best_trace: Vec<f64>,
-    evaluations_trace: Vec<u64>,
-    seconds_trace: Vec<f64>,
     evaluations: u64,
 }
 
@@ -314,11 +226,7 @@ impl<'a> Colony<'a> {
                 weight: f64::INFINITY,
                 ..AntSolution::default()
             },
-            best_cycle: 0,
-            best_trace: Vec::with_capacity(params.cycles),
             iteration_best_trace: Vec::with_capacity(params.cycles),
-            evaluations_trace: Vec::with_capacity(params.cycles),
-            seconds_trace: Vec::with_capacity(params.cycles),
             evaluations: 0,
         }
     }
@@ -381,19 +289,16 @@ impl<'a> Colony<'a> {
         ib
     }
 
-    /// EvaluateSolution's iteration best and SaveBestSolutionSoFar; the trace.
-    /// Ties go to the earlier ant; the best so far changes only on a strict
+    /// EvaluateSolution's iteration best and SaveBestSolutionSoFar. Ties go
+    /// to the earlier ant; the best so far changes only on a strict
     /// improvement.
-    fn update_statistics(&mut self, cycle: usize) {
+    fn update_statistics(&mut self) {
         let ib = self.iteration_best();
         let ibw = self.ants[ib].weight;
         if ibw < self.best.weight {
             self.best = self.ants[ib].clone();
-            self.best_cycle = cycle;
         }
-        self.best_trace.push(self.best.weight);
         self.iteration_best_trace.push(ibw);
-        self.evaluations_trace.push(self.evaluations);
     }
 
     /// UpdateTrails, equation 2, with the elitist extra deposit if enabled.
@@ -412,27 +317,34 @@ impl<'a> Colony<'a> {
         update_trails(&mut self.ph, p.rho, p.q, &deposits, elite);
     }
 
-    fn finish(self, stop_reason: StopReason) -> AcoRun {
+    /// ReturnBestSolution.
+    fn finish(self, monitor: Monitor, stop: StopReason) -> Outcome {
         let edges = self.best.edges(&self.inst.graph);
         debug_assert_eq!(
             total_weight(self.inst.ps.points(), &edges, self.weight).to_bits(),
             self.best.weight.to_bits()
         );
-        AcoRun {
-            weight: self.best.weight,
+        let info = vec![
+            ("tau0", Value::F64(self.tau0)),
+            (
+                "best_iteration",
+                Value::U64(monitor.best_iteration() as u64),
+            ),
+            ("completions", Value::U64(self.stats.completions)),
+            (
+                "select_point_calls",
+                Value::U64(self.stats.select_point_calls),
+            ),
+        ];
+        let extras = vec![("iteration_best", Column::F64(self.iteration_best_trace))];
+        monitor.finish(
             edges,
-            cycles_done: self.best_trace.len(),
-            best_trace: self.best_trace,
-            iteration_best_trace: self.iteration_best_trace,
-            evaluations_trace: self.evaluations_trace,
-            seconds_trace: self.seconds_trace,
-            evaluations: self.evaluations,
-            best_cycle: self.best_cycle,
-            tau0: self.tau0,
-            stop_reason,
-            completions: self.stats.completions,
-            select_point_calls: self.stats.select_point_calls,
-        }
+            self.best.weight,
+            self.evaluations,
+            stop,
+            extras,
+            info,
+        )
     }
 }
 

@@ -4,6 +4,7 @@
 //! the middle of the paper's best range 0.10-0.50.
 
 use crate::error::{MwtError, MwtResult};
+use crate::protocol::Budget;
 use crate::triangulation::flips::LocalSearch;
 
 /// SelectPoint's rule when the current point has no feasible point (§IV).
@@ -159,63 +160,32 @@ impl Default for AcoParams {
     }
 }
 
-fn finite_nonneg(name: &str, v: f64) -> MwtResult<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(MwtError::param(
-            name,
-            format!("must be a finite number >= 0, got {v}"),
-        ))
-    }
-}
-
 impl AcoParams {
-    /// Check every range; the error names the parameter and its allowed range.
-    pub fn validate(&self) -> MwtResult<()> {
-        finite_nonneg("alpha", self.alpha)?;
-        finite_nonneg("beta", self.beta)?;
-        if !(self.rho > 0.0 && self.rho <= 1.0) {
-            return Err(MwtError::param(
-                "rho",
-                format!("must be in (0, 1], got {}", self.rho),
-            ));
+    /// The stop rules and the progress period of a run.
+    pub fn budget(&self) -> Budget {
+        Budget {
+            iterations: self.cycles,
+            evaluations: None,
+            time_limit: self.time_limit,
+            target_weight: self.target_weight,
+            stagnation: self.stagnation,
+            progress_every: self.progress_every,
         }
-        finite_nonneg("elitist_weight", self.elitist_weight)?;
-        if self.ants < 1 {
-            return Err(MwtError::param(
-                "ants",
-                format!("must be >= 1, got {}", self.ants),
-            ));
-        }
-        if self.cycles < 1 {
-            return Err(MwtError::param(
-                "cycles",
-                format!("must be >= 1, got {}", self.cycles),
-            ));
-        }
-        if let Some(t) = self.tau0 {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(MwtError::param(
-                    "tau0",
-                    format!("must be a finite number > 0, got {t}"),
-                ));
-            }
-        }
-        if !(self.q.is_finite() && self.q > 0.0) {
-            return Err(MwtError::param(
-                "q",
-                format!("must be a finite number > 0, got {}", self.q),
-            ));
-        }
-        MwtError::check_optional_stops(self.time_limit, self.target_weight)?;
-        if self.stagnation == Some(0) {
-            return Err(MwtError::param("stagnation", "must be >= 1 cycle, got 0"));
-        }
-        if self.progress_every < 1 {
-            return Err(MwtError::param("progress_every", "must be >= 1, got 0"));
-        }
-        Ok(())
+    }
+
+    /// The ranges of mwt/solvers/aco.py's declaration, asserted in debug
+    /// builds (the Python boundary checks them, with the error a user reads).
+    pub fn debug_check(&self) {
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        debug_assert!(nonneg(self.alpha) && nonneg(self.beta) && nonneg(self.elitist_weight));
+        debug_assert!(self.rho > 0.0 && self.rho <= 1.0, "rho in (0, 1]");
+        debug_assert!(self.ants >= 1, "ants >= 1");
+        debug_assert!(
+            self.tau0.is_none_or(|t| t.is_finite() && t > 0.0),
+            "tau0 > 0"
+        );
+        debug_assert!(self.q.is_finite() && self.q > 0.0, "q > 0");
+        self.budget().debug_check();
     }
 }
 
@@ -223,47 +193,12 @@ impl AcoParams {
 mod tests {
     use super::*;
 
-    fn err_name(p: AcoParams) -> String {
-        match p.validate() {
-            Err(MwtError::Parameter { name, .. }) => name,
-            other => panic!("expected a parameter error, got {other:?}"),
-        }
-    }
-
     #[test]
-    fn defaults_are_valid_and_bad_values_named() {
-        assert!(AcoParams::default().validate().is_ok());
-        let d = AcoParams::default;
-        assert_eq!(err_name(AcoParams { rho: 0.0, ..d() }), "rho");
-        assert_eq!(err_name(AcoParams { rho: 1.5, ..d() }), "rho");
-        assert!(AcoParams { rho: 1.0, ..d() }.validate().is_ok());
-        assert_eq!(err_name(AcoParams { ants: 0, ..d() }), "ants");
-        assert_eq!(err_name(AcoParams { cycles: 0, ..d() }), "cycles");
-        assert_eq!(err_name(AcoParams { alpha: -1.0, ..d() }), "alpha");
-        assert_eq!(
-            err_name(AcoParams {
-                beta: f64::NAN,
-                ..d()
-            }),
-            "beta"
-        );
-        assert_eq!(
-            err_name(AcoParams {
-                tau0: Some(0.0),
-                ..d()
-            }),
-            "tau0"
-        );
-        assert_eq!(
-            err_name(AcoParams {
-                stagnation: Some(0),
-                ..d()
-            }),
-            "stagnation"
-        );
+    fn unknown_names_are_named() {
         assert!(Criterion::from_number(4).is_err());
         assert!(Heuristic::parse("x").is_err());
         assert!(LocalSearch::parse("2opt").is_err());
         assert!(CandidateSet::parse("some").is_err());
+        AcoParams::default().debug_check();
     }
 }

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+use crate::protocol::{Column, StopReason};
 
 use crate::test_support::uniform;
 
@@ -38,22 +39,29 @@ fn run_is_valid_deterministic_and_monotone() {
     let ps = uniform(40, 5);
     let inst = AcoInstance::new(ps.clone(), CandidateSet::All).unwrap();
     let p = small(30);
-    let a = inst.run(&p, Weight::Squared, 1, &mut |_| true).unwrap();
-    let b = inst.run(&p, Weight::Squared, 1, &mut |_| true).unwrap();
-    let c = inst.run(&p, Weight::Squared, 2, &mut |_| true).unwrap();
+    let a = inst.run(&p, Weight::Squared, 1, &mut |_| true);
+    let b = inst.run(&p, Weight::Squared, 1, &mut |_| true);
+    let c = inst.run(&p, Weight::Squared, 2, &mut |_| true);
     assert_triangulation(&ps, &a.edges);
     assert_eq!(a.weight.to_bits(), b.weight.to_bits());
     assert_eq!(a.edges, b.edges);
-    assert_eq!(a.iteration_best_trace, b.iteration_best_trace);
-    assert_ne!(a.iteration_best_trace, c.iteration_best_trace);
+    assert_eq!(a.trace.timeless(), b.trace.timeless());
+    assert_ne!(
+        a.trace.extra("iteration_best"),
+        c.trace.extra("iteration_best")
+    );
     assert_eq!(
         a.weight.to_bits(),
         total_weight(ps.points(), &a.edges, Weight::Squared).to_bits()
     );
-    assert!(a.best_trace.windows(2).all(|w| w[1] <= w[0]));
-    assert_eq!(*a.best_trace.last().unwrap(), a.weight);
+    assert!(a.trace.best.windows(2).all(|w| w[1] <= w[0]));
+    assert_eq!(*a.trace.best.last().unwrap(), a.weight);
+    let Some(Column::F64(ib)) = a.trace.extra("iteration_best") else {
+        panic!("no iteration_best series")
+    };
+    assert!(ib.iter().zip(&a.trace.best).all(|(i, b)| b <= i));
     assert_eq!(a.evaluations, 300);
-    assert_eq!(a.stop_reason, StopReason::Cycles);
+    assert_eq!(a.stop_reason, StopReason::Iterations);
 }
 
 #[test]
@@ -66,7 +74,7 @@ fn beats_delaunay_with_the_papers_best_setting() {
             cycles: 40,
             ..AcoParams::default()
         };
-        let r = inst.run(&p, Weight::Squared, seed, &mut |_| true).unwrap();
+        let r = inst.run(&p, Weight::Squared, seed, &mut |_| true);
         assert!(r.weight <= dw, "{} > Delaunay {}", r.weight, dw);
     }
 }
@@ -84,7 +92,7 @@ fn local_candidates_are_valid() {
             criterion: crit,
             ..small(5)
         };
-        let r = inst.run(&p, Weight::Euclidean, 3, &mut |_| true).unwrap();
+        let r = inst.run(&p, Weight::Euclidean, 3, &mut |_| true);
         assert_triangulation(&ps, &r.edges);
     }
 }
@@ -93,60 +101,55 @@ fn local_candidates_are_valid() {
 fn optional_stops() {
     let ps = uniform(30, 2);
     let inst = AcoInstance::new(ps, CandidateSet::All).unwrap();
-    let r = inst
-        .run(
-            &AcoParams {
-                target_weight: Some(f64::INFINITY),
-                ..small(50)
-            },
-            Weight::Euclidean,
-            0,
-            &mut |_| true,
-        )
-        .unwrap();
-    assert_eq!((r.stop_reason, r.cycles_done), (StopReason::Target, 1));
-    let r = inst
-        .run(
-            &AcoParams {
-                stagnation: Some(3),
-                ..small(10_000)
-            },
-            Weight::Euclidean,
-            0,
-            &mut |_| true,
-        )
-        .unwrap();
+    let r = inst.run(
+        &AcoParams {
+            target_weight: Some(f64::INFINITY),
+            ..small(50)
+        },
+        Weight::Euclidean,
+        0,
+        &mut |_| true,
+    );
+    assert_eq!((r.stop_reason, r.iterations), (StopReason::Target, 1));
+    let r = inst.run(
+        &AcoParams {
+            stagnation: Some(3),
+            ..small(10_000)
+        },
+        Weight::Euclidean,
+        0,
+        &mut |_| true,
+    );
     assert_eq!(r.stop_reason, StopReason::Stagnation);
-    assert_eq!(r.cycles_done, r.best_cycle + 3);
-    let r = inst
-        .run(
-            &AcoParams {
-                time_limit: Some(1e-9),
-                ..small(50)
-            },
-            Weight::Euclidean,
-            0,
-            &mut |_| true,
-        )
-        .unwrap();
-    assert_eq!((r.stop_reason, r.cycles_done), (StopReason::TimeLimit, 1));
-    let mut calls = 0;
-    let r = inst
-        .run(
-            &AcoParams {
-                progress_every: 4,
-                ..small(50)
-            },
-            Weight::Euclidean,
-            0,
-            &mut |p| {
-                calls += 1;
-                p.cycle < 12
-            },
-        )
-        .unwrap();
     assert_eq!(
-        (r.stop_reason, r.cycles_done, calls),
+        Some(crate::protocol::Value::U64(r.iterations as u64 - 3)),
+        r.info("best_iteration")
+    );
+    let r = inst.run(
+        &AcoParams {
+            time_limit: Some(1e-9),
+            ..small(50)
+        },
+        Weight::Euclidean,
+        0,
+        &mut |_| true,
+    );
+    assert_eq!((r.stop_reason, r.iterations), (StopReason::TimeLimit, 1));
+    let mut calls = 0;
+    let r = inst.run(
+        &AcoParams {
+            progress_every: 4,
+            ..small(50)
+        },
+        Weight::Euclidean,
+        0,
+        &mut |p| {
+            calls += 1;
+            p.iteration < 12
+        },
+    );
+    assert_eq!(
+        (r.stop_reason, r.iterations, calls),
         (StopReason::Cancelled, 12, 3)
     );
 }
@@ -163,9 +166,9 @@ fn rho_one_trails_depend_only_on_the_last_cycle() {
         ..small(1)
     };
     let mut colony = Colony::new(&inst, &p, Weight::Euclidean, 8);
-    for cycle in 1..=3 {
+    for _ in 0..3 {
         colony.construct_solutions();
-        colony.update_statistics(cycle);
+        colony.update_statistics();
         colony.update_trails();
         let mut expect = vec![0.0; inst.graph().len()];
         for a in &colony.ants {
@@ -188,7 +191,7 @@ fn flip_local_search_and_diamond_candidates() {
                 local_search_scope: scope,
                 ..small(5)
             };
-            let r = inst.run(&p, Weight::Euclidean, 1, &mut |_| true).unwrap();
+            let r = inst.run(&p, Weight::Euclidean, 1, &mut |_| true);
             assert_triangulation(&ps, &r.edges);
             // The best so far is a flip-local minimum when every ant is improved.
             if scope == LocalSearchScope::EveryAnt {

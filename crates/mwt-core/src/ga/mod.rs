@@ -28,6 +28,7 @@ pub mod selection;
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::Weight;
+use crate::protocol::{Column, Monitor, Outcome, Progress, Value};
 use crate::triangulation::flips::LocalSearch;
 use crate::triangulation::flips::{flip_descent_mesh, FlipScratch};
 use crate::triangulation::mesh::Mesh;
@@ -39,69 +40,8 @@ use params::{GaParams, Init};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use selection::{best_index, elitist_replace, worst_index, Selector};
-use std::time::Instant;
 
 pub use params::{MutationMode, Selection};
-
-/// Per-generation statistics; row 0 is the initial population.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Trace {
-    pub best_weight: Vec<f64>,
-    pub worst_weight: Vec<f64>,
-    pub mean_weight: Vec<f64>,
-    pub best_fitness: Vec<f64>,
-    pub worst_fitness: Vec<f64>,
-    pub mean_fitness: Vec<f64>,
-    /// Crossovers that exchanged sub-triangulations in this generation.
-    pub crossovers: Vec<u64>,
-    /// Flips performed by mutation in this generation.
-    pub mutations: Vec<u64>,
-    /// Fitness evaluations up to the end of this generation.
-    pub evaluations: Vec<u64>,
-    /// Seconds since the run started, at the end of this generation.
-    pub seconds: Vec<f64>,
-}
-
-/// Why the run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StopReason {
-    Generations,
-    /// (f_max - f_min) <= eps |f_max|.
-    Converged,
-    TimeLimit,
-    TargetWeight,
-    /// The progress callback asked to stop.
-    Cancelled,
-}
-
-impl StopReason {
-    pub fn name(self) -> &'static str {
-        match self {
-            StopReason::Generations => "generations",
-            StopReason::Converged => "converged",
-            StopReason::TimeLimit => "time_limit",
-            StopReason::TargetWeight => "target_weight",
-            StopReason::Cancelled => "cancelled",
-        }
-    }
-}
-
-#[derive(Debug, Clone)]
-pub struct GaResult {
-    /// Edges of the best string of the final population, sorted.
-    pub edges: Vec<Edge>,
-    /// Its weight, re-summed canonically (bitwise equal to `total_weight`).
-    pub weight: f64,
-    pub trace: Trace,
-    /// Generations run.
-    pub generations: usize,
-    /// Fitness evaluations: initial strings plus offspring whose weight
-    /// changed (each evaluated incrementally).
-    pub evaluations: u64,
-    pub stop: StopReason,
-    /// Bytes held by the two populations and the per-pair tables.
-    pub memory_bytes: usize,
-}
 
 /// One instance under one weight: the pair index and the fixed-point edge
 /// lengths that every operator of a run shares.
@@ -167,32 +107,41 @@ fn fittest(pop: &[Individual]) -> usize {
     b
 }
 
-/// Counters of one generation, for the trace.
-struct Tally {
-    crossovers: u64,
-    mutations: u64,
-    evaluations: u64,
-    seconds: f64,
+/// The GA's own trace series (contract 2: `population_mean`,
+/// `population_worst`, `crossovers`, `mutations`); row 0 is the initial
+/// population.
+#[derive(Default)]
+struct Series {
+    mean: Vec<f64>,
+    worst: Vec<f64>,
+    crossovers: Vec<u64>,
+    mutations: Vec<u64>,
 }
 
-fn record(trace: &mut Trace, pop: &[Individual], total: f64, t: Tally) {
-    let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
-    for ind in pop {
-        lo = lo.min(ind.weight);
-        hi = hi.max(ind.weight);
-        sum += ind.weight;
+impl Series {
+    /// Record a generation; returns the population's best (lowest) weight.
+    fn record(&mut self, pop: &[Individual], crossovers: u64, mutations: u64) -> f64 {
+        let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+        for ind in pop {
+            lo = lo.min(ind.weight);
+            hi = hi.max(ind.weight);
+            sum += ind.weight;
+        }
+        self.mean.push(sum / pop.len() as f64);
+        self.worst.push(hi);
+        self.crossovers.push(crossovers);
+        self.mutations.push(mutations);
+        lo
     }
-    let mean = sum / pop.len() as f64;
-    trace.best_weight.push(lo);
-    trace.worst_weight.push(hi);
-    trace.mean_weight.push(mean);
-    trace.best_fitness.push(total - lo);
-    trace.worst_fitness.push(total - hi);
-    trace.mean_fitness.push(total - mean);
-    trace.crossovers.push(t.crossovers);
-    trace.mutations.push(t.mutations);
-    trace.evaluations.push(t.evaluations);
-    trace.seconds.push(t.seconds);
+
+    fn columns(self) -> Vec<(&'static str, Column)> {
+        vec![
+            ("population_mean", Column::F64(self.mean)),
+            ("population_worst", Column::F64(self.worst)),
+            ("crossovers", Column::U64(self.crossovers)),
+            ("mutations", Column::U64(self.mutations)),
+        ]
+    }
 }
 
 /// Reused buffers of the operators.
@@ -287,16 +236,15 @@ fn breed(
     }
 }
 
-/// Run GMWT on `ps` with weight `w` and RNG seed `seed`. `progress(gen,
-/// generations, best_weight)` is called after every generation; returning
-/// `false` stops the run.
+/// Run GMWT on `ps` with weight `w` and RNG seed `seed` (the stop rules and
+/// progress reports are the [`Monitor`]'s, see [`crate::protocol`]).
 pub fn run(
     ps: &PointSet,
     w: Weight,
     seed: u64,
     p: &GaParams,
-    progress: impl FnMut(usize, usize, f64) -> bool,
-) -> MwtResult<GaResult> {
+    progress: Progress<'_>,
+) -> MwtResult<Outcome> {
     run_observed(ps, w, seed, p, progress, |_, _, _| {})
 }
 
@@ -308,11 +256,11 @@ pub fn run_observed(
     w: Weight,
     seed: u64,
     p: &GaParams,
-    mut progress: impl FnMut(usize, usize, f64) -> bool,
+    progress: Progress<'_>,
     mut observe: impl FnMut(usize, &[Individual], &GaInstance),
-) -> MwtResult<GaResult> {
-    p.validate()?;
-    let start = Instant::now();
+) -> MwtResult<Outcome> {
+    p.debug_check();
+    let mut monitor = Monitor::start(p.budget(), progress);
     let mut rng = Pcg64::seed_from_u64(seed);
     let prob = GaInstance::new(ps, w);
     let total = prob.lengths.total();
@@ -325,14 +273,9 @@ pub fn run_observed(
     }
     let mut next: Vec<Individual> = pop.clone();
     let mut evaluations = p.popsize as u64;
-    let mut trace = Trace::default();
-    let tally0 = Tally {
-        crossovers: 0,
-        mutations: 0,
-        evaluations,
-        seconds: start.elapsed().as_secs_f64(),
-    };
-    record(&mut trace, &pop[..p.popsize], total, tally0);
+    let mut series = Series::default();
+    let lo = series.record(&pop[..p.popsize], 0, 0);
+    monitor.record_initial(evaluations, lo);
     observe(0, &pop[..p.popsize], &prob);
 
     let mut weights: Vec<f64> = pop[..p.popsize].iter().map(|i| i.weight).collect();
@@ -343,10 +286,9 @@ pub fn run_observed(
         flips: FlipScratch::default(),
         chosen: Vec::new(),
     };
-    let mut stop = StopReason::Generations;
     let mut generation = 0;
 
-    while generation < p.generations {
+    let stop = loop {
         let w_min = weights[best_index(&weights)];
         let w_max = weights[worst_index(&weights)];
         selector.prepare(p.selection, &weights, total);
@@ -381,49 +323,22 @@ pub fn run_observed(
             *wt = ind.weight;
         }
         generation += 1;
-        let tally = Tally {
-            crossovers: counts.crossovers,
-            mutations: counts.mutations,
-            evaluations,
-            seconds: start.elapsed().as_secs_f64(),
-        };
-        record(&mut trace, &pop[..p.popsize], total, tally);
+        series.record(&pop[..p.popsize], counts.crossovers, counts.mutations);
         observe(generation, &pop[..p.popsize], &prob);
 
         // Termination (§2.6.2) and the optional budgets.
         let lo = weights[best_index(&weights)];
         let hi = weights[worst_index(&weights)];
-        if !progress(generation, p.generations, lo) {
-            stop = StopReason::Cancelled;
-            break;
+        let converged = p.eps.is_some_and(|eps| hi - lo <= eps * (total - lo).abs());
+        if let Some(stop) = monitor.end_iteration(evaluations, lo, converged) {
+            break stop;
         }
-        if let Some(eps) = p.eps {
-            if hi - lo <= eps * (total - lo).abs() {
-                stop = StopReason::Converged;
-                break;
-            }
-        }
-        if p.target_weight.is_some_and(|t| lo <= t) {
-            stop = StopReason::TargetWeight;
-            break;
-        }
-        if p.time_limit
-            .is_some_and(|t| start.elapsed().as_secs_f64() >= t)
-        {
-            stop = StopReason::TimeLimit;
-            break;
-        }
-    }
+    };
     let b = fittest(&pop[..p.popsize]);
     let per_ind = pop[b].bits.words().len() * 8 + pop[b].mesh.num_half_edges() * 8 + ps.len() * 4;
     let memory_bytes = 2 * p.popsize * per_ind + prob.pairs.len() * (8 + 8);
-    Ok(GaResult {
-        edges: pop[b].edges(&prob.pairs),
-        weight: prob.lengths.weight(&pop[b].bits),
-        trace,
-        generations: generation,
-        evaluations,
-        stop,
-        memory_bytes,
-    })
+    let edges = pop[b].edges(&prob.pairs);
+    let weight = prob.lengths.weight(&pop[b].bits);
+    let info = vec![("memory_bytes", Value::U64(memory_bytes as u64))];
+    Ok(monitor.finish(edges, weight, evaluations, stop, series.columns(), info))
 }

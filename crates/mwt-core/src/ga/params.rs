@@ -2,6 +2,7 @@
 //! popsize 30-60, C 0.1-0.5 (0.4 best), Pc 0.5-0.6, Pm 0.001-0.1 (§5).
 
 use crate::error::{MwtError, MwtResult};
+use crate::protocol::Budget;
 use crate::triangulation::flips::LocalSearch;
 
 /// How the initial PopuSize triangulations are made (the paper is silent).
@@ -106,6 +107,8 @@ pub struct GaParams {
     pub time_limit: Option<f64>,
     /// Stop as soon as the best weight is <= this.
     pub target_weight: Option<f64>,
+    /// Progress report period in generations (>= 1).
+    pub progress_every: usize,
 }
 
 impl Default for GaParams {
@@ -126,53 +129,37 @@ impl Default for GaParams {
             local_search: LocalSearch::default(),
             time_limit: None,
             target_weight: None,
+            progress_every: 10,
         }
-    }
-}
-
-fn in_unit(name: &str, v: f64) -> MwtResult<()> {
-    if (0.0..=1.0).contains(&v) {
-        Ok(())
-    } else {
-        Err(MwtError::param(name, format!("must be in [0, 1], got {v}")))
     }
 }
 
 impl GaParams {
-    /// Check every range; the error names the parameter and its range.
-    pub fn validate(&self) -> MwtResult<()> {
-        if self.popsize < 2 {
-            return Err(MwtError::param(
-                "popsize",
-                format!("must be >= 2, got {}", self.popsize),
-            ));
+    /// The stop rules and the progress period of a run (the convergence
+    /// test of §2.6.2, `eps`, is the GA's own).
+    pub fn budget(&self) -> Budget {
+        Budget {
+            iterations: self.generations,
+            evaluations: None,
+            time_limit: self.time_limit,
+            target_weight: self.target_weight,
+            stagnation: None,
+            progress_every: self.progress_every,
         }
-        if self.generations < 1 {
-            return Err(MwtError::param("generations", "must be >= 1, got 0"));
-        }
-        in_unit("C1", self.c1)?;
-        in_unit("C2", self.c2)?;
-        in_unit("Pc", self.pc)?;
-        in_unit("Pm", self.pm)?;
-        if let Some(e) = self.eps {
-            if !(e >= 0.0 && e.is_finite()) {
-                return Err(MwtError::param(
-                    "eps",
-                    format!("must be >= 0 and finite, got {e}"),
-                ));
-            }
-        }
-        if self.tournament_size < 1 || self.tournament_size > self.popsize {
-            return Err(MwtError::param(
-                "tournament_size",
-                format!(
-                    "must be in [1, popsize={}], got {}",
-                    self.popsize, self.tournament_size
-                ),
-            ));
-        }
-        MwtError::check_optional_stops(self.time_limit, self.target_weight)?;
-        Ok(())
+    }
+
+    /// The ranges of mwt/solvers/ga.py's declaration, asserted in debug
+    /// builds (the Python boundary checks them, with the error a user reads).
+    pub fn debug_check(&self) {
+        let unit = |v: f64| (0.0..=1.0).contains(&v);
+        debug_assert!(self.popsize >= 2, "popsize >= 2");
+        debug_assert!(unit(self.c1) && unit(self.c2) && unit(self.pc) && unit(self.pm));
+        debug_assert!(
+            self.eps.is_none_or(|e| e >= 0.0 && e.is_finite()),
+            "eps >= 0"
+        );
+        debug_assert!((1..=self.popsize).contains(&self.tournament_size));
+        self.budget().debug_check();
     }
 }
 
@@ -180,24 +167,9 @@ impl GaParams {
 mod tests {
     use super::*;
     #[test]
-    fn bad_params_are_named() {
-        let bad = |f: fn(&mut GaParams), name: &str| {
-            let mut p = GaParams::default();
-            f(&mut p);
-            match p.validate() {
-                Err(MwtError::Parameter { name: n, .. }) => assert_eq!(n, name),
-                other => panic!("expected error on {name}, got {other:?}"),
-            }
-        };
-        bad(|p| p.popsize = 1, "popsize");
-        bad(|p| p.generations = 0, "generations");
-        bad(|p| p.pc = 1.5, "Pc");
-        bad(|p| p.pm = -0.1, "Pm");
-        bad(|p| p.c1 = f64::NAN, "C1");
-        bad(|p| p.eps = Some(-1.0), "eps");
-        bad(|p| p.tournament_size = 0, "tournament_size");
-        assert!(GaParams::default().validate().is_ok());
+    fn names_parse() {
         assert!(Init::parse("random").is_err());
         assert_eq!(Selection::parse("rank").unwrap(), Selection::Rank);
+        GaParams::default().debug_check();
     }
 }

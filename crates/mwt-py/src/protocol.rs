@@ -1,0 +1,99 @@
+//! The binding side of the solver protocol (`mwt_core::protocol`), shared by
+//! every iterative solver: the one progress callback and the one conversion
+//! of an `Outcome` into the dict `mwt.solvers` builds its `Result` from.
+
+use crate::convert::edges_to_array;
+use mwt_core::protocol::{Column, Outcome, Status, Value};
+use numpy::IntoPyArray;
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Run `solve` with the GIL released, handing it the progress callback of
+/// the protocol: at each report it takes the GIL, looks for Ctrl-C, then
+/// calls the Python `progress(done, total, best)` if one is given (a false
+/// return stops the run; None or no return goes on). Ctrl-C stops the run
+/// too (the second value is then true); an exception raised by `progress`
+/// stops it and propagates.
+pub fn run_observed<T: Send>(
+    py: Python<'_>,
+    progress: Option<Py<PyAny>>,
+    solve: impl FnOnce(&mut dyn FnMut(Status) -> bool) -> T + Send,
+) -> PyResult<(T, bool)> {
+    let mut failure: Option<PyErr> = None;
+    let mut interrupted = false;
+    let value = py.detach(|| {
+        let mut report = |s: Status| -> bool {
+            Python::attach(|py| {
+                if let Err(e) = py.check_signals() {
+                    if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                        interrupted = true;
+                    } else {
+                        failure = Some(e);
+                    }
+                    return false;
+                }
+                let Some(cb) = &progress else { return true };
+                let go_on = cb
+                    .call1(py, (s.iteration, s.iterations, s.best))
+                    .and_then(|r| Ok(r.is_none(py) || r.is_truthy(py)?));
+                go_on.unwrap_or_else(|e| {
+                    failure = Some(e);
+                    false
+                })
+            })
+        };
+        solve(&mut report)
+    });
+    match failure {
+        Some(e) => Err(e),
+        None => Ok((value, interrupted)),
+    }
+}
+
+fn column<'py>(py: Python<'py>, c: Column) -> Bound<'py, PyAny> {
+    match c {
+        Column::F64(v) => v.into_pyarray(py).into_any(),
+        Column::U64(v) => integers(v).into_pyarray(py).into_any(),
+    }
+}
+
+fn integers(v: Vec<u64>) -> Vec<i64> {
+    v.into_iter().map(|x| x as i64).collect()
+}
+
+/// `{"edges", "weight", "evaluations", "trace": {iteration, evaluations,
+/// seconds, best, <extras>}, "info": {stop_reason, iterations, <extras>},
+/// "interrupted"}`.
+pub fn outcome_dict<'py>(
+    py: Python<'py>,
+    o: Outcome,
+    interrupted: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = o.trace;
+    let trace = PyDict::new(py);
+    trace.set_item("iteration", integers(t.iteration).into_pyarray(py))?;
+    trace.set_item("evaluations", integers(t.evaluations).into_pyarray(py))?;
+    trace.set_item("seconds", t.seconds.into_pyarray(py))?;
+    trace.set_item("best", t.best.into_pyarray(py))?;
+    for (name, c) in t.extras {
+        trace.set_item(name, column(py, c))?;
+    }
+    let info = PyDict::new(py);
+    info.set_item("stop_reason", o.stop_reason.name())?;
+    info.set_item("iterations", o.iterations)?;
+    for (name, v) in o.info {
+        match v {
+            Value::U64(x) => info.set_item(name, x)?,
+            Value::F64(x) => info.set_item(name, x)?,
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("edges", edges_to_array(py, &o.edges))?;
+    d.set_item("weight", o.weight)?;
+    d.set_item("evaluations", o.evaluations)?;
+    d.set_item("trace", trace)?;
+    d.set_item("info", info)?;
+    d.set_item("interrupted", interrupted)?;
+    Ok(d)
+}

@@ -1,0 +1,51 @@
+"""The solver protocol, the same for every iterative solver: the shared trace
+and info names, a progress callback returning False stops the run at a
+report with the best so far, Ctrl-C stops it there too and raises
+SolverInterrupted carrying that result."""
+
+from __future__ import annotations
+
+import _thread
+import threading
+
+import numpy as np
+import pytest
+
+import mwt
+from mwt.solvers.protocol import STOP_REASONS, TRACE_SERIES, SolverInterrupted
+
+PTS = np.random.default_rng(3).uniform(0, 1000, size=(30, 2))
+LONG = {"aco": {"ants": 4, "cycles": 10**7}, "ga": {"popsize": 8, "generations": 10**8}}
+
+
+@pytest.mark.parametrize("solver", sorted(LONG))
+def test_a_false_callback_stops_at_a_report_with_the_best_so_far(solver: str) -> None:
+    seen: list[tuple[int, int, float]] = []
+
+    def progress(done: int, total: int, best: float) -> bool:
+        seen.append((done, total, best))
+        return done < 30
+
+    r = mwt.solve(PTS, solver, seed=1, progress=progress, **LONG[solver])
+    assert r.valid and r.info["stop_reason"] == "cancelled"
+    assert [s[0] for s in seen] == [10, 20, 30]  # every progress_every = 10 iterations
+    assert r.info["iterations"] == 30 and seen[-1][2] == pytest.approx(r.weight, rel=1e-12)
+    assert set(TRACE_SERIES) <= set(r.trace) and r.trace["best"][-1] == pytest.approx(r.weight)
+    assert r.info["stop_reason"] in STOP_REASONS
+
+
+@pytest.mark.parametrize("solver", sorted(LONG))
+def test_ctrl_c_stops_at_the_next_report_and_keeps_the_best(solver: str) -> None:
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as caught:
+            mwt.solve(PTS, solver, seed=1, **LONG[solver])
+    finally:
+        timer.cancel()
+    assert isinstance(caught.value, SolverInterrupted)
+    r = caught.value.result
+    assert r.valid and r.info["stop_reason"] == "cancelled"
+    assert 0 < r.info["iterations"] < LONG[solver].get("cycles", LONG[solver].get("generations"))
+    assert r.info["iterations"] % 10 == 0
+    assert len(r.trace["best"]) in (r.info["iterations"], r.info["iterations"] + 1)

@@ -8,6 +8,7 @@ machine; wall times are shown beside them.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import resource
 import time
@@ -15,7 +16,7 @@ import time
 import numpy as np
 
 from mwt import _core
-from mwt.solvers.aco import AcoParams
+from mwt.solvers.aco import INSTANCE_PARAMS, AcoParams
 
 PER_ANT_TARGET_US = 50.0  # at n = 160
 FULL_RUN_TARGET_S = 3.0  # at n = 160, C = 1000, K = 50
@@ -32,12 +33,10 @@ def _timed(f):  # type: ignore[no-untyped-def]
     return out, time.thread_time() - c0, time.perf_counter() - w0
 
 
-def _run_kwargs(**over: object) -> dict:
-    p = AcoParams()
-    kw = {f: getattr(p, f) for f in AcoParams.__dataclass_fields__}
-    kw.pop("candidates")
-    kw.update(over)
-    return kw
+def _run_params(**over: object) -> dict:
+    """The declared defaults with ``over``, as the facade passes them to a run."""
+    p = dataclasses.asdict(AcoParams(**over))
+    return {k: v for k, v in p.items() if k not in INSTANCE_PARAMS}
 
 
 def _rss_mb() -> float:
@@ -56,12 +55,12 @@ def run(quick: bool) -> tuple[str, list[dict]]:
         # Full paper run at the paper's best setting, and beta = 1 (the other
         # half of its 12 settings) for the campaign projection.
         out, cpu5, wall5 = _timed(
-            lambda inst=inst: inst.run("squared", 1, **_run_kwargs(cycles=cycles))
+            lambda inst=inst: inst.run("squared", 1, _run_params(cycles=cycles))
         )
         short = max(1, cycles // 5)
         _, cpu1, _ = _timed(
             lambda inst=inst, short=short: inst.run(
-                "squared", 1, **_run_kwargs(cycles=short, beta=1.0)
+                "squared", 1, _run_params(cycles=short, beta=1.0)
             )
         )
         scale = 1000 / cycles
@@ -89,7 +88,7 @@ def run(quick: bool) -> tuple[str, list[dict]]:
                 f"per ant {per_ant_us <= PER_ANT_TARGET_US}, run {full5 <= FULL_RUN_TARGET_S}"
             )
         rows.append(row)
-        assert out["stop_reason"] == "cycles"
+        assert out["info"]["stop_reason"] == "iterations"
     # The paper's campaign: 4 instances of each n in 40..160, 12 settings
     # (beta in {1,5} x rho x elit; half the runs per beta), 30 seeds, 2 cores.
     campaign_s = sum(4 * 12 * 30 * run_cpu[n] for n in (40, 80, 120, 160)) / 2

@@ -5,6 +5,8 @@ the trails are visible."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -210,10 +212,11 @@ def test_rho_one_is_allowed_and_the_core_rejects_an_unknown_weight() -> None:
     # test_bad_parameters_name_the_field); the binding still converts names.
     assert mwt.solve(uniform(15, 0), "aco", seed=0, rho=1.0, **FAST).valid
     inst = aco_instance(uniform(15, 0))
-    kw = {f: getattr(AcoParams(), f) for f in AcoParams.__dataclass_fields__}
-    kw.pop("candidates")
+    params = {k: v for k, v in dataclasses.asdict(AcoParams()).items() if k != "candidates"}
     with pytest.raises(ValueError, match="weight"):
-        inst.run("manhattan", 0, **kw)
+        inst.run("manhattan", 0, params)
+    with pytest.raises(ValueError, match="does not know parameter.*candidates"):
+        inst.run("squared", 0, {**params, "candidates": "all"})
 
 
 def test_bad_points_rejected() -> None:

@@ -13,7 +13,7 @@ import pytest
 
 import mwt
 from mwt.instances import levcopoulos, load_collection
-from mwt.solvers.ga import GaParams
+from mwt.solvers import get_solver
 
 
 def _points(n: int, seed: int) -> np.ndarray:
@@ -112,11 +112,11 @@ def test_deterministic_per_seed(pts40: np.ndarray) -> None:
     ],
 )
 def test_bad_params_name_the_field(pts40: np.ndarray, field: str, value: object) -> None:
-    # The message starts with the field's name and states the allowed range.
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
+    # One format for every parameter: "<solver>: <name> = <value>: allowed <values>".
+    with pytest.raises(ValueError, match=rf"^ga: {field} = {value!r}: allowed "):
         mwt.solve(pts40, "ga", seed=0, **{field: value})
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
-        GaParams(**{field: value}).check()
+    with pytest.raises(ValueError, match=rf"^{field} = "):
+        get_solver("ga").make_params(**{field: value})
 
 
 def test_unknown_param(pts40: np.ndarray) -> None:

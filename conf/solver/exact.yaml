@@ -1,4 +1,5 @@
-# The exact MWT solver with a certificate; schema solver/exact_schema.
+# The exact MWT solver with a certificate. Schema solver/exact_schema: every parameter
+# with its declared default (mwt/solvers/exact.py; docs/parameters.md).
 defaults:
   - exact_schema
 

@@ -3,10 +3,11 @@
 The root schema :class:`StudyConf` types every top-level field, so a wrong
 name or type fails when Hydra composes the config, before any run starts.
 The solver schemas are generated from the solver registry: each solver's
-parameter dataclass becomes ``solver/<name>_schema``, the base of
-``conf/solver/<name>.yaml``. A new solver therefore needs only its yaml file.
-Ranges are checked afterwards by each parameter dataclass's ``check()``
-(see :mod:`mwt.runner.plan`).
+parameter dataclass (derived from its declaration, :mod:`mwt.solvers.params`)
+becomes ``solver/<name>_schema``, the base of ``conf/solver/<name>.yaml``,
+which lists only what differs from the declared defaults (nothing, for the
+solvers shipped). Ranges are checked afterwards against the declaration
+(:meth:`mwt.solvers.SolverSpec.make_params`, called by :mod:`mwt.runner.plan`).
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 A study is the union of its parts; a part is instances x grid settings x
 seeds. Planning validates everything a run needs (solver name, parameter
-types and ranges, weight, instances) so a bad study fails before it starts.
+types and ranges against the solver's declaration, weight, instances) so a
+bad study fails before it starts.
 The order is deterministic: instance (in order of first appearance), part,
 grid setting, seed, so that the runs of one instance are adjacent (the
 solver's per-instance precomputation is reused) and shard ``i`` of ``k`` is
@@ -73,8 +74,12 @@ def _seeds(repeats: Any, seed0: int, seeds: Any, where: str) -> list[int]:
     return list(range(seed0, seed0 + repeats))
 
 
-def _settings(solver_conf: Mapping[str, Any], grid: Mapping[str, Any], where: str) -> list[dict]:
-    """Each grid combination's fully resolved, type-checked, range-checked parameters."""
+def _settings(
+    solver_conf: Mapping[str, Any], grid: Mapping[str, Any], weight: str, where: str
+) -> list[dict]:
+    """Each grid combination's fully resolved parameters: typed by the solver's
+    schema, checked against its declaration (once, here), as the run's key and
+    record hold them (``SolverSpec.run_params``)."""
     name = solver_conf.get("name")
     try:
         spec = get_solver(str(name))
@@ -98,16 +103,16 @@ def _settings(solver_conf: Mapping[str, Any], grid: Mapping[str, Any], where: st
         values = OmegaConf.to_container(merged)
         assert isinstance(values, dict)
         values.pop("name")
+        shown = f" (grid {overrides})" if overrides else ""
         try:
-            params = spec.make_params(**values)
+            params = spec.make_params(weight=weight, where=f"{where}solver.", **values)
         except (ValueError, TypeError) as e:
-            shown = f" with grid {overrides}" if overrides else ""
-            raise PlanError(f"{where}solver {spec.name}{shown}: {e}") from None
+            raise PlanError(f"{e}{shown}") from None
         out.append(
             {
                 "solver": spec.name,
                 "stochastic": spec.stochastic,
-                "params": dataclasses.asdict(params),
+                "params": spec.run_params(params),
             }
         )
     return out
@@ -153,7 +158,7 @@ def build_plan(cfg: DictConfig | Mapping[str, Any]) -> Plan:
             solver_conf = {**c["solver"], **part_solver}
         grid = part.get("grid")
         grid = c.get("grid") or {} if grid is None else grid
-        settings = _settings(solver_conf, grid, where)
+        settings = _settings(solver_conf, grid, weight, where)
         repeats = part.get("repeats") or c.get("repeats")
         seeds_given = part.get("seeds") if part.get("seeds") is not None else c.get("seeds")
         seeds = _seeds(repeats, int(c.get("seed0", 0)), seeds_given, where)

@@ -1,8 +1,9 @@
 """Solver facade: one entry point, :func:`solve`, over a registry of solvers.
 
-Each solver module defines a parameter dataclass (its defaults, ranges and
-``check()``) and a ``run`` function calling the Rust core. The same
-dataclasses are the Hydra structured configs of ``conf/solver/``.
+Each solver module declares its parameters once (:mod:`mwt.solvers.params`)
+and registers a :class:`SolverSpec` with a core function calling the Rust
+core; the parameter dataclass, the Hydra schema of ``conf/solver/`` and the
+docs table derive from the declaration. Adding a solver: docs/architecture.md.
 """
 
 from __future__ import annotations
@@ -11,6 +12,11 @@ from collections.abc import Callable
 from typing import Any
 
 from mwt.result import Result
+
+# The registered solvers: one module each, registering itself on import.
+from mwt.solvers import aco, baselines, exact, ga  # noqa: E402, F401, I001
+from mwt.solvers.params import ParamSpec
+from mwt.solvers.protocol import SolverInterrupted
 from mwt.solvers.registry import SOLVERS, SolverSpec, get_solver
 
 WEIGHTS = ("euclidean", "squared")
@@ -44,4 +50,12 @@ def solve(
     return spec.solve(points_or_instance, weight=weight, seed=seed, progress=progress, **params)
 
 
-__all__ = ["SOLVERS", "SolverSpec", "WEIGHTS", "get_solver", "solve"]
+__all__ = [
+    "SOLVERS",
+    "ParamSpec",
+    "SolverInterrupted",
+    "SolverSpec",
+    "WEIGHTS",
+    "get_solver",
+    "solve",
+]

@@ -1,22 +1,13 @@
-"""Deterministic baselines: Delaunay and greedy triangulation."""
+"""Deterministic baselines: Delaunay and greedy triangulation (no parameters)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
 from mwt.solvers.registry import SolverSpec, register
-
-
-@dataclass
-class NoParams:
-    """The baselines take no parameters."""
-
-    def check(self) -> None:
-        return None
 
 
 def _delaunay(pts: np.ndarray, weight: str, seed: Any, p: Any, progress: Any) -> dict[str, Any]:
@@ -27,11 +18,9 @@ def _greedy(pts: np.ndarray, weight: str, seed: Any, p: Any, progress: Any) -> d
     return {"edges": _core.greedy(pts)}
 
 
-register(
-    SolverSpec("delaunay", NoParams, _delaunay, False, "Delaunay triangulation (spade)", version=1)
-)
-register(
-    SolverSpec(
-        "greedy", NoParams, _greedy, False, "greedy triangulation, shortest first", version=1
-    )
-)
+DelaunayParams = register(
+    SolverSpec("delaunay", (), _delaunay, False, "Delaunay triangulation (spade)", version=1)
+).params_type
+GreedyParams = register(
+    SolverSpec("greedy", (), _greedy, False, "greedy triangulation, shortest first", version=1)
+).params_type

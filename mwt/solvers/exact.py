@@ -8,72 +8,54 @@ LMT-skeleton, DP on the simple faces, branch and bound on faces with holes.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
+from mwt.solvers.params import ParamSpec
 from mwt.solvers.registry import SolverSpec, register
 
-CANDIDATE_MODES = ("auto", "all_pairs")
+PARAMS = (
+    ParamSpec(
+        "time_limit",
+        float,
+        None,
+        low=0.0,
+        optional=True,
+        unit="s",
+        tunable=False,
+        doc="seconds for the branch and bound on faces with holes; when it runs out the "
+        "result is the best found, with info optimal = false, a lower bound and the gap",
+    ),
+    ParamSpec(
+        "candidates",
+        str,
+        "auto",
+        choices=("auto", "all_pairs"),
+        tunable=False,
+        doc="auto: diamond test for euclidean, all pairs for squared; all_pairs: either "
+        "weight, n <= 1500",
+    ),
+)
 
 
-@dataclass
-class ExactParams:
-    """Parameters of the exact solver.
-
-    Attributes:
-        time_limit: seconds for the branch and bound on faces with holes
-            (``None`` = no limit). When it runs out the result is the best
-            triangulation found, with ``info["optimal"] = False`` and a lower
-            bound and gap.
-        candidates: ``"auto"`` (diamond test for euclidean, all pairs for
-            squared) or ``"all_pairs"`` (either weight; limited to n <= 1500).
-    """
-
-    time_limit: float | None = None
-    candidates: str = "auto"
-
-    def check(self) -> None:
-        if self.time_limit is not None:
-            t = self.time_limit
-            if (
-                isinstance(t, bool)
-                or not isinstance(t, int | float)
-                or not math.isfinite(t)
-                or t < 0
-            ):
-                raise ValueError(
-                    "parameter 'time_limit' must be None or a finite number of seconds "
-                    f">= 0, got {t!r}"
-                )
-        if self.candidates not in CANDIDATE_MODES:
-            raise ValueError(
-                f"parameter 'candidates' must be one of {', '.join(CANDIDATE_MODES)}, "
-                f"got {self.candidates!r}"
-            )
-
-
-def _exact(
-    pts: np.ndarray, weight: str, seed: Any, p: ExactParams, progress: Any
-) -> dict[str, Any]:
-    tl = None if p.time_limit is None else float(p.time_limit)
-    edges, info = _core.exact_mwt(pts, weight, tl, p.candidates)
+def _exact(pts: np.ndarray, weight: str, seed: Any, p: Any, progress: Any) -> dict[str, Any]:
+    edges, info = _core.exact_mwt(pts, weight, p.time_limit, p.candidates)
     info = dict(info)
     skeleton = info.pop("skeleton")
     info["skeleton"] = skeleton
     return {"edges": edges, "info": info}
 
 
-register(
+SPEC = register(
     SolverSpec(
         "exact",
-        ExactParams,
+        PARAMS,
         _exact,
         False,
         "exact MWT: diamond test, LMT-skeleton, face DP, branch and bound; with certificate",
         version=1,
     )
 )
+ExactParams = SPEC.params_type

@@ -1,159 +1,161 @@
 """GMWT, the genetic algorithm of Qin, Wang & Gong (solver ``"ga"``).
 
 The algorithm lives in Rust (``crates/mwt-core/src/ga``); this module holds
-the parameter dataclass (defaults, ranges, ``check()``) and the thin call.
-See ``docs/ga.md`` for the interpretation of the paper.
+the parameter declaration and the thin call. See ``docs/ga.md`` for the
+interpretation of the paper and docs/parameters.md for the parameters.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+import dataclasses
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
+from mwt.solvers.params import ParamSpec, RustStruct, common
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
-INITS = ("random_insertion", "delaunay_flips", "greedy_noise")
-SELECTIONS = ("random", "roulette", "linear_scaling", "rank", "tournament")
-MUTATIONS = ("per_edge", "per_string")
-LOCAL_SEARCHES = ("none", "flip")
+#: Ranges the paper uses (section 5): PopuSize 30-60, C 0.1-0.5 (0.4 best,
+#: C1 = C2 = C), Pc 0.5-0.6, Pm 0.001-0.1; the defaults are their middle.
+PARAMS = (
+    ParamSpec("popsize", int, 50, low=2, symbol="PopuSize", doc="population size"),
+    ParamSpec(
+        "generations",
+        int,
+        2000,
+        low=1,
+        tunable=False,
+        doc="generations at most (the iteration budget)",
+    ),
+    ParamSpec(
+        "C",
+        float,
+        0.4,
+        low=0.0,
+        high=1.0,
+        symbol="C",
+        doc="adaptive constant; C1 = C2 = C unless they are given (§5.2)",
+    ),
+    ParamSpec(
+        "C1",
+        float,
+        None,
+        low=0.0,
+        high=1.0,
+        optional=True,
+        symbol="C1",
+        doc="adaptive constant of the crossover probability P_dc (§2.4.1); null: C",
+    ),
+    ParamSpec(
+        "C2",
+        float,
+        None,
+        low=0.0,
+        high=1.0,
+        optional=True,
+        symbol="C2",
+        doc="adaptive constant of the mutation probability P_dm (§2.5); null: C",
+    ),
+    ParamSpec(
+        "Pc", float, 0.55, low=0.0, high=1.0, symbol="P_c", doc="initial crossover probability"
+    ),
+    ParamSpec(
+        "Pm",
+        float,
+        0.01,
+        low=0.0,
+        high=1.0,
+        log=True,
+        symbol="P_m",
+        doc="initial mutation probability",
+    ),
+    ParamSpec(
+        "eps",
+        float,
+        None,
+        low=0.0,
+        optional=True,
+        tunable=False,
+        symbol="ε",
+        doc="stop when (f_max - f_min) <= ε·|f_max| (§2.6.2); null: never",
+    ),
+    ParamSpec(
+        "init",
+        str,
+        "random_insertion",
+        choices=("random_insertion", "delaunay_flips", "greedy_noise"),
+        doc="initial strings: random insertion, or Delaunay / greedy scrambled by random flips",
+    ),
+    ParamSpec(
+        "init_flips",
+        int,
+        None,
+        low=0,
+        optional=True,
+        doc="random flips per string of the flip-based inits; null: 2 x the number of edges",
+    ),
+    ParamSpec(
+        "selection",
+        str,
+        "random",
+        choices=("random", "roulette", "linear_scaling", "rank", "tournament"),
+        doc="parent selection: random (Algorithm 2), roulette, linear scaling, rank, tournament",
+    ),
+    ParamSpec(
+        "tournament_size",
+        int,
+        2,
+        low=1,
+        doc="strings per tournament (selection = tournament), at most popsize",
+    ),
+    ParamSpec(
+        "mutation",
+        str,
+        "per_edge",
+        choices=("per_edge", "per_string"),
+        doc="P_dm per interior edge (Goldberg's per bit) or per string (§2.5)",
+    ),
+    ParamSpec(
+        "local_search",
+        str,
+        "none",
+        choices=("none", "flip"),
+        doc="none, or flip descent on every offspring",
+    ),
+    common("time_limit"),
+    common("target_weight"),
+    common("progress_every", key_omit_default=True),
+)
 
 
-def _unit(name: str, v: float) -> None:
-    if not (isinstance(v, int | float) and 0.0 <= v <= 1.0):
-        raise ValueError(f"{name} must be in [0, 1], got {v!r}")
-
-
-def _choice(name: str, v: str, allowed: tuple[str, ...]) -> None:
-    if v not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)}; got {v!r}")
-
-
-@dataclass
-class GaParams:
-    """Parameters of GMWT (paper §2, §5).
-
-    Attributes:
-        popsize: PopuSize, >= 2 (paper: 30-60).
-        generations: maximal number of generations, >= 1.
-        C: adaptive constant, sets C1 = C2 (§5.2; paper: 0.1-0.5, 0.4 best), in [0, 1].
-        C1: crossover adaptive constant; overrides C when given.
-        C2: mutation adaptive constant; overrides C when given.
-        Pc: initial crossover probability in [0, 1] (paper: 0.5-0.6).
-        Pm: initial mutation probability in [0, 1] (paper: 0.001-0.1).
-        eps: stop when (f_max - f_min) <= eps * |f_max| (§2.6.2); None disables.
-        init: random_insertion | delaunay_flips | greedy_noise.
-        init_flips: random flips per string for the flip-based inits
-            (None = 2 x the number of edges).
-        selection: random (Algorithm 2) | roulette | linear_scaling | rank | tournament.
-        tournament_size: for selection="tournament", in [1, popsize].
-        mutation: per_edge (P_dm per interior edge) | per_string.
-        local_search: none | flip (flip descent on every offspring).
-        time_limit: wall-clock budget in seconds (> 0) or None.
-        target_weight: stop once the best weight is <= this, or None.
-    """
-
-    popsize: int = 50
-    generations: int = 2000
-    C: float = 0.4
-    C1: float | None = None
-    C2: float | None = None
-    Pc: float = 0.55
-    Pm: float = 0.01
-    eps: float | None = None
-    init: str = "random_insertion"
-    init_flips: int | None = None
-    selection: str = "random"
-    tournament_size: int = 2
-    mutation: str = "per_edge"
-    local_search: str = "none"
-    time_limit: float | None = None
-    target_weight: float | None = None
-
-    def check(self) -> None:
-        """Raise ValueError naming the first out-of-range field and its range."""
-        if not isinstance(self.popsize, int) or self.popsize < 2:
-            raise ValueError(f"popsize must be an integer >= 2, got {self.popsize!r}")
-        if not isinstance(self.generations, int) or self.generations < 1:
-            raise ValueError(f"generations must be an integer >= 1, got {self.generations!r}")
-        _unit("C", self.C)
-        for name in ("C1", "C2"):
-            v = getattr(self, name)
-            if v is not None:
-                _unit(name, v)
-        _unit("Pc", self.Pc)
-        _unit("Pm", self.Pm)
-        if self.eps is not None and not (
-            isinstance(self.eps, int | float) and self.eps >= 0 and math.isfinite(self.eps)
-        ):
-            raise ValueError(f"eps must be a finite number >= 0 or None, got {self.eps!r}")
-        _choice("init", self.init, INITS)
-        if self.init_flips is not None and (
-            not isinstance(self.init_flips, int) or self.init_flips < 0
-        ):
-            raise ValueError(f"init_flips must be an integer >= 0 or None, got {self.init_flips!r}")
-        _choice("selection", self.selection, SELECTIONS)
-        if not isinstance(self.tournament_size, int) or not (
-            1 <= self.tournament_size <= self.popsize
-        ):
-            raise ValueError(
-                f"tournament_size must be an integer in [1, popsize={self.popsize}], "
-                f"got {self.tournament_size!r}"
-            )
-        _choice("mutation", self.mutation, MUTATIONS)
-        _choice("local_search", self.local_search, LOCAL_SEARCHES)
-        if self.time_limit is not None and not (
-            isinstance(self.time_limit, int | float) and self.time_limit > 0
-        ):
-            raise ValueError(f"time_limit must be > 0 seconds or None, got {self.time_limit!r}")
-        if self.target_weight is not None and (
-            not isinstance(self.target_weight, int | float) or math.isnan(self.target_weight)
-        ):
-            raise ValueError(f"target_weight must be a number or None, got {self.target_weight!r}")
-
-    @property
-    def c1(self) -> float:
-        return self.C if self.C1 is None else self.C1
-
-    @property
-    def c2(self) -> float:
-        return self.C if self.C2 is None else self.C2
+def _relations(p: dict[str, Any], weight: str | None, where: str) -> None:
+    if p["tournament_size"] > p["popsize"]:
+        raise ValueError(
+            f"{where}tournament_size = {p['tournament_size']!r}: allowed int in "
+            f"[1, popsize = {p['popsize']}]"
+        )
 
 
 def run_ga(
-    pts: np.ndarray, weight: str, seed: int | None, p: GaParams, progress: Any = None
+    pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
 ) -> dict[str, Any]:
     """The solver core registered as ``"ga"``."""
     with progress_callback(progress, desc="ga", unit="gen") as callback:
-        out = _core.ga_solve(
-            pts,
-            weight,
-            int(seed or 0),
-            popsize=p.popsize,
-            generations=p.generations,
-            c1=float(p.c1),
-            c2=float(p.c2),
-            pc=float(p.Pc),
-            pm=float(p.Pm),
-            eps=p.eps,
-            init=p.init,
-            init_flips=p.init_flips,
-            selection=p.selection,
-            tournament_size=p.tournament_size,
-            mutation=p.mutation,
-            local_search=p.local_search,
-            time_limit=p.time_limit,
-            target_weight=p.target_weight,
-            progress_every=10,
-            progress=callback,
-        )
-    return out
+        return _core.ga_solve(pts, weight, seed, dataclasses.asdict(p), progress=callback)
 
 
-register(
-    SolverSpec("ga", GaParams, run_ga, True, "GMWT genetic algorithm (Qin, Wang & Gong)", version=1)
+SPEC = register(
+    SolverSpec(
+        "ga",
+        PARAMS,
+        run_ga,
+        True,
+        "GMWT genetic algorithm (Qin, Wang & Gong)",
+        version=1,
+        relations=_relations,
+        rust=RustStruct("crates/mwt-core/src/ga/defaults.rs", "GaParams"),
+    )
 )
+GaParams = SPEC.params_type

@@ -1,4 +1,4 @@
-"""The solver registry and the shared run wrapper (timing, validation, Result)."""
+"""The solver registry and the shared run wrapper (checks, timing, validation, Result)."""
 
 from __future__ import annotations
 
@@ -14,16 +14,28 @@ from mwt import _core
 from mwt.arrays import as_points
 from mwt.result import Result
 from mwt.solvers import protocol
+from mwt.solvers.params import ParamSpec, RustStruct, params_class
 from mwt.validation import validate
 
 # A solver core: (points, weight, seed, params, progress) -> dict with at least
-# "edges"; optional "trace", "evaluations", "info".
+# "edges"; optional "trace", "evaluations", "info", "interrupted" (the layout of
+# crates/mwt-py/src/protocol.rs).
 Core = Callable[[np.ndarray, str, "int | None", Any, Any], dict[str, Any]]
+
+#: A check of a relation between parameters (and the weight, when known):
+#: ``relations(params, weight, where)`` raises ValueError in ParamSpec's format.
+Relations = Callable[[dict[str, Any], "str | None", str], None]
 
 
 @dataclass(frozen=True)
 class SolverSpec:
-    """A registered solver: its name, parameter dataclass and core function.
+    """A registered solver: its name, parameter declaration and core function.
+
+    ``param_specs`` declares every parameter once (:mod:`mwt.solvers.params`);
+    ``params_type`` is the parameter dataclass derived from it (``AcoParams``
+    for ``"aco"``), which the solver's module exports under that name. ``relations``
+    checks what one parameter alone cannot (``tournament_size <= popsize``);
+    ``rust`` names the core's parameter struct, whose defaults are generated.
 
     ``version`` is the solver's behaviour version: it changes whenever the same
     parameters and seed can give other output bits (edges, weight, trace).
@@ -34,31 +46,66 @@ class SolverSpec:
     """
 
     name: str
-    params_type: type
+    param_specs: tuple[ParamSpec, ...]
     core: Core
     stochastic: bool
     description: str
     version: int = field(kw_only=True)
+    relations: Relations | None = field(default=None, kw_only=True)
+    rust: RustStruct | None = field(default=None, kw_only=True)
+    params_type: type = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        names = [p.name for p in self.param_specs]
+        if len(set(names)) != len(names):
+            raise ValueError(f"solver {self.name!r} declares a parameter twice: {names}")
+        cls_name = "".join(w.capitalize() for w in self.name.split("_")) + "Params"
+        cls = params_class(cls_name, self.param_specs, f"Parameters of the solver {self.name!r}.")
+        # The solver's module exports it under this name (pickling by reference).
+        cls.__module__ = self.core.__module__
+        object.__setattr__(self, "params_type", cls)
 
     @property
     def fingerprint(self) -> str:
         """``"<name>/<version>"``: what a record's ``solver_version`` holds."""
         return f"{self.name}/{self.version}"
 
-    def make_params(self, **params: Any) -> Any:
-        fields = {f.name for f in dataclasses.fields(self.params_type)}
-        unknown = sorted(set(params) - fields)
+    def param_spec(self, name: str) -> ParamSpec:
+        """The declaration of parameter ``name`` (ValueError naming the allowed ones)."""
+        for p in self.param_specs:
+            if p.name == name:
+                return p
+        allowed = ", ".join(p.name for p in self.param_specs) or "(none)"
+        raise ValueError(f"solver {self.name!r} has no parameter {name!r}; allowed: {allowed}")
+
+    def make_params(self, *, weight: str | None = None, where: str = "", **params: Any) -> Any:
+        """The parameter object of ``params`` (the others at their defaults),
+        every value checked against its declaration and the relations between
+        them (with ``weight`` when given); ValueError names the first bad one."""
+        known = {p.name for p in self.param_specs}
+        unknown = sorted(set(params) - known)
         if unknown:
-            allowed = ", ".join(sorted(fields)) or "(none)"
+            allowed = ", ".join(sorted(known)) or "(none)"
             raise ValueError(
-                f"unknown parameter(s) {', '.join(unknown)} for solver {self.name!r}; "
+                f"{where}unknown parameter(s) {', '.join(unknown)} for solver {self.name!r}; "
                 f"allowed: {allowed}"
             )
-        p = self.params_type(**params)
-        check = getattr(p, "check", None)
-        if check is not None:
-            check()
-        return p
+        values = {
+            p.name: p.check(params[p.name], where) if p.name in params else p.default
+            for p in self.param_specs
+        }
+        if self.relations is not None:
+            self.relations(values, weight, where)
+        return self.params_type(**values)
+
+    def run_params(self, params: Any) -> dict[str, Any]:
+        """A run's resolved parameters, as its key and record hold them: every
+        parameter but those declared ``key_omit_default`` while at their default."""
+        values = dataclasses.asdict(params)
+        for p in self.param_specs:
+            if p.key_omit_default and values[p.name] == p.default:
+                del values[p.name]
+        return values
 
     def solve(
         self,
@@ -71,11 +118,19 @@ class SolverSpec:
     ) -> Result:
         pts = as_points(points_or_instance)
         _core.check_points(pts)
-        p = self.make_params(**params)
-        if self.stochastic and seed is None:
-            seed = 0
+        p = self.make_params(weight=weight, where=f"{self.name}: ", **params)
         if not self.stochastic:
             seed = None
+        elif seed is None:
+            seed = 0
+        elif (
+            isinstance(seed, bool)
+            or not isinstance(seed, int | np.integer)
+            or not (0 <= seed < 2**64)
+        ):
+            raise ValueError(f"{self.name}: seed = {seed!r}: allowed int in [0, 2**64)")
+        else:
+            seed = int(seed)
         t0 = time.perf_counter()
         out = self.core(pts, weight, seed, p, progress)
         seconds = time.perf_counter() - t0
@@ -104,12 +159,13 @@ SOLVERS: dict[str, SolverSpec] = {}
 
 
 def register(spec: SolverSpec) -> SolverSpec:
+    if spec.name in SOLVERS:
+        raise ValueError(f"solver {spec.name!r} is registered twice")
     SOLVERS[spec.name] = spec
     return spec
 
 
 def get_solver(name: str) -> SolverSpec:
-    _load_builtin()
     try:
         return SOLVERS[name]
     except KeyError:
@@ -119,5 +175,6 @@ def get_solver(name: str) -> SolverSpec:
 
 
 def _load_builtin() -> None:
-    # Import for the side effect of registration; each module registers itself.
-    from mwt.solvers import aco, baselines, exact, ga  # noqa: F401
+    """Kept for callers of older code: the built-in solvers register when
+    :mod:`mwt.solvers` is imported (the list is in its ``__init__``)."""
+    import mwt.solvers  # noqa: F401

@@ -1,6 +1,6 @@
 //! Profiling driver for the GA: `cargo run --release -p mwt-core --example
 //! profile_ga -- N GENERATIONS` (e.g. under `perf record`). Uniform points in
-//! [0, 1000]^2, popsize 50; env PC, C1, PM, C2 override the probabilities.
+//! [0, 1000]^2, the declared defaults; env PC, C1, PM, C2 override them.
 
 use mwt_core::ga::params::GaParams;
 use mwt_core::protocol::Column;
@@ -15,26 +15,21 @@ fn main() {
             .and_then(|s| s.parse().ok())
             .unwrap_or(d)
     };
-    let env = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
+    let env = |k: &str| std::env::var(k).ok().and_then(|s| s.parse::<f64>().ok());
     let (n, generations) = (arg(1, 160), arg(2, 500));
     let mut rng = Pcg64::seed_from_u64(1);
     let pts = (0..n)
         .map(|_| Point::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
         .collect();
     let ps = PointSet::new(pts).expect("random points");
+    let d = GaParams::default();
     let p = GaParams {
-        popsize: 50,
         generations,
-        pc: env("PC", 0.55),
-        c1: env("C1", 0.4),
-        pm: env("PM", 0.01),
-        c2: env("C2", 0.4),
-        ..GaParams::default()
+        pc: env("PC").unwrap_or(d.pc),
+        c1: env("C1"),
+        pm: env("PM").unwrap_or(d.pm),
+        c2: env("C2"),
+        ..d
     };
     let t = std::time::Instant::now();
     let r = mwt_core::ga::run(&ps, Weight::Euclidean, 1, &p, &mut |_| true).expect("valid params");

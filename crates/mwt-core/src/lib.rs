@@ -11,6 +11,27 @@
 //! validator) and one folder per solver ([`aco`], [`ga`], [`exact`]), each
 //! holding what only it uses.
 
+/// `impl FromStr` for an enum whose values are named choices of a declared
+/// parameter (the names of `mwt/solvers/*.py`):
+/// `choices!(Heuristic, "heuristic", { "inverse_distance" => Heuristic::InverseDistance, ... })`.
+/// The Python boundary has checked the name; the error is for Rust callers.
+macro_rules! choices {
+    ($ty:ty, $param:literal, { $($name:literal => $value:expr),+ $(,)? }) => {
+        impl std::str::FromStr for $ty {
+            type Err = crate::error::MwtError;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s {
+                    $($name => Ok($value),)+
+                    _ => Err(crate::error::MwtError::param(
+                        $param,
+                        format!("unknown value '{}'; choose one of {}", s, [$($name),+].join(", ")),
+                    )),
+                }
+            }
+        }
+    };
+}
+
 pub mod error;
 pub mod geometry;
 pub mod index;

@@ -2,12 +2,10 @@
 //! per-instance precomputation, whose `run` releases the GIL.
 
 use crate::convert::{points_from_array, to_py_err};
+use crate::params::Params;
 use crate::protocol::{outcome_dict, run_observed};
-use mwt_core::aco::{
-    AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope,
-};
-use mwt_core::triangulation::flips::LocalSearch;
-use mwt_core::{MwtError, Weight};
+use mwt_core::aco::{AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion};
+use mwt_core::Weight;
 use numpy::PyReadonlyArray2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -21,9 +19,30 @@ pub struct PyAcoInstance {
     inner: Arc<CoreInstance>,
 }
 
-fn count(name: &str, v: i64) -> PyResult<usize> {
-    usize::try_from(v)
-        .map_err(|_| to_py_err(MwtError::param(name, format!("must be >= 1, got {v}"))))
+/// The core's parameter struct from the facade's dict.
+fn aco_params(params: &Bound<'_, PyDict>) -> PyResult<AcoParams> {
+    let d = Params::new("aco", params)?;
+    let p = AcoParams {
+        alpha: d.get("alpha")?,
+        beta: d.get("beta")?,
+        rho: d.get("rho")?,
+        elitist: d.get("elitist")?,
+        elitist_weight: d.get("elitist_weight")?,
+        criterion: d.numbered("criterion")?,
+        ants: d.get("ants")?,
+        cycles: d.get("cycles")?,
+        tau0: d.get("tau0")?,
+        q: d.get("q")?,
+        heuristic: d.choice("heuristic")?,
+        local_search: d.choice("local_search")?,
+        local_search_scope: d.choice("local_search_scope")?,
+        time_limit: d.get("time_limit")?,
+        target_weight: d.get("target_weight")?,
+        stagnation: d.get("stagnation")?,
+        progress_every: d.get("progress_every")?,
+    };
+    d.finish()?;
+    Ok(p)
 }
 
 #[pymethods]
@@ -32,7 +51,7 @@ impl PyAcoInstance {
     #[pyo3(signature = (points, candidates = "all"))]
     fn new(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, candidates: &str) -> PyResult<Self> {
         let ps = points_from_array(&points)?;
-        let mode = CandidateSet::parse(candidates).map_err(to_py_err)?;
+        let mode: CandidateSet = candidates.parse().map_err(to_py_err)?;
         let inner = py
             .detach(|| CoreInstance::new(ps, mode))
             .map_err(to_py_err)?;
@@ -70,64 +89,26 @@ impl PyAcoInstance {
         criterion: i64,
         seed: u64,
     ) -> PyResult<()> {
-        let crit = Criterion::from_number(criterion).map_err(to_py_err)?;
+        let crit = Criterion::try_from(criterion).map_err(to_py_err)?;
         let inst = self.inner.clone();
         py.detach(move || inst.construct_uniform(reps, crit, seed));
         Ok(())
     }
 
-    /// One ACO run; see `mwt.solvers.aco` for the parameters and
+    /// One ACO run with the resolved parameters `params` (a dict by the
+    /// names of `mwt.solvers.aco`, the instance's `candidates` left out);
     /// `crate::protocol` for the progress callback and the result.
-    #[pyo3(signature = (
-        weight, seed, *, alpha, beta, rho, elitist, elitist_weight, criterion, ants, cycles,
-        tau0, q, heuristic, local_search, local_search_scope, time_limit, target_weight,
-        stagnation, progress_every, progress = None
-    ))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (weight, seed, params, progress = None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
         weight: &str,
         seed: u64,
-        alpha: f64,
-        beta: f64,
-        rho: f64,
-        elitist: bool,
-        elitist_weight: f64,
-        criterion: i64,
-        ants: i64,
-        cycles: i64,
-        tau0: Option<f64>,
-        q: f64,
-        heuristic: &str,
-        local_search: &str,
-        local_search_scope: &str,
-        time_limit: Option<f64>,
-        target_weight: Option<f64>,
-        stagnation: Option<i64>,
-        progress_every: i64,
+        params: &Bound<'py, PyDict>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let w = Weight::parse(weight).map_err(to_py_err)?;
-        let params = AcoParams {
-            alpha,
-            beta,
-            rho,
-            elitist,
-            elitist_weight,
-            criterion: Criterion::from_number(criterion).map_err(to_py_err)?,
-            ants: count("ants", ants)?,
-            cycles: count("cycles", cycles)?,
-            tau0,
-            q,
-            heuristic: Heuristic::parse(heuristic).map_err(to_py_err)?,
-            local_search: LocalSearch::parse(local_search).map_err(to_py_err)?,
-            local_search_scope: LocalSearchScope::parse(local_search_scope).map_err(to_py_err)?,
-            time_limit,
-            target_weight,
-            stagnation: stagnation.map(|s| count("stagnation", s)).transpose()?,
-            progress_every: count("progress_every", progress_every)?,
-        };
+        let params = aco_params(params)?;
         let inst = self.inner.clone();
         let (outcome, interrupted) =
             run_observed(py, progress, |report| inst.run(&params, w, seed, report))?;

@@ -7,6 +7,7 @@ mod exact;
 mod ga;
 mod general_position;
 mod greedy;
+mod params;
 mod protocol;
 mod validate;
 

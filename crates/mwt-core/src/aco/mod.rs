@@ -19,6 +19,7 @@ pub mod build_solution;
 pub mod candidates;
 pub mod completion;
 pub mod crossing;
+mod defaults;
 pub mod params;
 pub mod pheromone;
 pub mod rng_graph;

@@ -1,7 +1,7 @@
-//! Parameters of ACO-MWT (Dorzán et al., §III "Initialize" and §V) and their
-//! validation. Defaults: the paper's alpha = 1, C = 1000, K = 50, and its best
-//! setting of Table V (beta = 5, elitist update, criterion 1); rho = 0.25 is
-//! the middle of the paper's best range 0.10-0.50.
+//! Parameters of ACO-MWT (Dorzán et al., §III "Initialize" and §V). They are
+//! declared, with their defaults and ranges, in `mwt/solvers/aco.py`; the
+//! Python boundary checks them and passes them down as this plain struct.
+//! `Default` is generated from that declaration (`defaults.rs`).
 
 use crate::error::{MwtError, MwtResult};
 use crate::protocol::Budget;
@@ -18,8 +18,9 @@ pub enum Criterion {
     FewestFeasible = 3,
 }
 
-impl Criterion {
-    pub fn from_number(c: i64) -> MwtResult<Self> {
+impl TryFrom<i64> for Criterion {
+    type Error = MwtError;
+    fn try_from(c: i64) -> MwtResult<Self> {
         match c {
             1 => Ok(Criterion::Random),
             2 => Ok(Criterion::MostFeasible),
@@ -41,18 +42,10 @@ pub enum Heuristic {
     InverseWeight,
 }
 
-impl Heuristic {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "inverse_distance" => Ok(Heuristic::InverseDistance),
-            "inverse_weight" => Ok(Heuristic::InverseWeight),
-            _ => Err(MwtError::param(
-                "heuristic",
-                format!("unknown heuristic '{s}'; choose 'inverse_distance' or 'inverse_weight'"),
-            )),
-        }
-    }
-}
+choices!(Heuristic, "heuristic", {
+    "inverse_distance" => Heuristic::InverseDistance,
+    "inverse_weight" => Heuristic::InverseWeight,
+});
 
 /// Which ants the daemon action improves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,18 +54,10 @@ pub enum LocalSearchScope {
     IterationBest,
 }
 
-impl LocalSearchScope {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "every_ant" => Ok(LocalSearchScope::EveryAnt),
-            "iteration_best" => Ok(LocalSearchScope::IterationBest),
-            _ => Err(MwtError::param(
-                "local_search_scope",
-                format!("unknown scope '{s}'; choose 'every_ant' or 'iteration_best'"),
-            )),
-        }
-    }
-}
+choices!(LocalSearchScope, "local_search_scope", {
+    "every_ant" => LocalSearchScope::EveryAnt,
+    "iteration_best" => LocalSearchScope::IterationBest,
+});
 
 /// Candidate edges the ants choose from (see `candidates.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,19 +72,11 @@ pub enum CandidateSet {
     Diamond,
 }
 
-impl CandidateSet {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "all" => Ok(CandidateSet::All),
-            "local" => Ok(CandidateSet::Local),
-            "diamond" => Ok(CandidateSet::Diamond),
-            _ => Err(MwtError::param(
-                "candidates",
-                format!("unknown candidate set '{s}'; choose 'all', 'local' or 'diamond'"),
-            )),
-        }
-    }
-}
+choices!(CandidateSet, "candidates", {
+    "all" => CandidateSet::All,
+    "local" => CandidateSet::Local,
+    "diamond" => CandidateSet::Diamond,
+});
 
 /// All run parameters but the instance, the weight and the seed.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,30 +111,6 @@ pub struct AcoParams {
     pub stagnation: Option<usize>,
     /// Progress callback period in cycles (>= 1).
     pub progress_every: usize,
-}
-
-impl Default for AcoParams {
-    fn default() -> Self {
-        AcoParams {
-            alpha: 1.0,
-            beta: 5.0,
-            rho: 0.25,
-            elitist: true,
-            elitist_weight: 1.0,
-            criterion: Criterion::Random,
-            ants: 50,
-            cycles: 1000,
-            tau0: None,
-            q: 1.0,
-            heuristic: Heuristic::InverseDistance,
-            local_search: LocalSearch::None,
-            local_search_scope: LocalSearchScope::IterationBest,
-            time_limit: None,
-            target_weight: None,
-            stagnation: None,
-            progress_every: 10,
-        }
-    }
 }
 
 impl AcoParams {
@@ -195,10 +148,14 @@ mod tests {
 
     #[test]
     fn unknown_names_are_named() {
-        assert!(Criterion::from_number(4).is_err());
-        assert!(Heuristic::parse("x").is_err());
-        assert!(LocalSearch::parse("2opt").is_err());
-        assert!(CandidateSet::parse("some").is_err());
+        assert!(Criterion::try_from(4).is_err());
+        assert!("x".parse::<Heuristic>().is_err());
+        assert!("2opt".parse::<LocalSearch>().is_err());
+        assert!("some".parse::<CandidateSet>().is_err());
+        assert_eq!(
+            "local".parse::<CandidateSet>().unwrap(),
+            CandidateSet::Local
+        );
         AcoParams::default().debug_check();
     }
 }

@@ -18,6 +18,7 @@
 
 pub mod adaptive;
 pub mod crossover;
+mod defaults;
 pub mod encoding;
 pub mod fitness;
 pub mod init;
@@ -176,7 +177,13 @@ fn breed(
 ) {
     let pts = prob.ps.points();
     // Polygon crossover with P_dc, f = the parents' mean fitness (§2.4.1).
-    let p_dc = adaptive_probability(p.pc, p.c1, 0.5 * (p1.weight + p2.weight), w_min, w_max);
+    let p_dc = adaptive_probability(
+        p.pc,
+        p.crossover_constant(),
+        0.5 * (p1.weight + p2.weight),
+        w_min,
+        w_max,
+    );
     let mut crossed = false;
     if rng.random_bool(p_dc) {
         let diff = p1.bits.xor_count(&p2.bits);
@@ -204,7 +211,7 @@ fn breed(
     }
     for c in [c1, c2] {
         // Mutation with P_dm, f = this string's fitness (§2.5).
-        let p_dm = adaptive_probability(p.pm, p.c2, c.weight, w_min, w_max);
+        let p_dm = adaptive_probability(p.pm, p.mutation_constant(), c.weight, w_min, w_max);
         let flips = mutation::mutate(
             c,
             p_dm,

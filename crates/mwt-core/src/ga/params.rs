@@ -1,17 +1,18 @@
-//! Parameters of GMWT (§2, §5) with validation. Ranges the paper uses:
-//! popsize 30-60, C 0.1-0.5 (0.4 best), Pc 0.5-0.6, Pm 0.001-0.1 (§5).
+//! Parameters of GMWT (§2, §5). They are declared, with their defaults and
+//! ranges, in `mwt/solvers/ga.py` (under the same names: `C`, `C1`, `C2`,
+//! `Pc`, `Pm` are `c`, `c1`, `c2`, `pc`, `pm` here); the Python boundary
+//! checks them and passes them down as this plain struct. `Default` is
+//! generated from that declaration (`defaults.rs`).
 
-use crate::error::{MwtError, MwtResult};
 use crate::protocol::Budget;
 use crate::triangulation::flips::LocalSearch;
 
 /// How the initial PopuSize triangulations are made (the paper is silent).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Init {
     /// Insert the points in random order into a growing triangulation
     /// (split the triangle or edge hit; connect outside points to the
     /// visible hull edges), no Delaunay legalisation.
-    #[default]
     RandomInsertion,
     /// The Delaunay triangulation scrambled by random legal flips.
     DelaunayFlips,
@@ -20,10 +21,9 @@ pub enum Init {
 }
 
 /// How the two parents of a crossover are chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Selection {
     /// Algorithm 2: two distinct strings uniformly at random.
-    #[default]
     Random,
     /// Fitness-proportional on the raw fitness of §2.2.
     Roulette,
@@ -36,43 +36,27 @@ pub enum Selection {
 }
 
 /// How P_dm is applied (§2.5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MutationMode {
     /// Every interior edge is flipped with probability P_dm (Goldberg's per-bit).
-    #[default]
     PerEdge,
     /// With probability P_dm, one random interior edge is flipped.
     PerString,
 }
 
-macro_rules! parse_enum {
-    ($ty:ident, $name:literal, { $($s:literal => $v:expr),+ $(,)? }) => {
-        impl $ty {
-            pub fn parse(s: &str) -> MwtResult<Self> {
-                match s {
-                    $($s => Ok($v),)+
-                    _ => Err(MwtError::param(
-                        $name,
-                        format!("unknown value '{}'; choose one of {}", s, [$($s),+].join(", ")),
-                    )),
-                }
-            }
-        }
-    };
-}
-parse_enum!(Init, "init", {
+choices!(Init, "init", {
     "random_insertion" => Init::RandomInsertion,
     "delaunay_flips" => Init::DelaunayFlips,
     "greedy_noise" => Init::GreedyNoise,
 });
-parse_enum!(Selection, "selection", {
+choices!(Selection, "selection", {
     "random" => Selection::Random,
     "roulette" => Selection::Roulette,
     "linear_scaling" => Selection::LinearScaling,
     "rank" => Selection::Rank,
     "tournament" => Selection::Tournament,
 });
-parse_enum!(MutationMode, "mutation", {
+choices!(MutationMode, "mutation", {
     "per_edge" => MutationMode::PerEdge,
     "per_string" => MutationMode::PerString,
 });
@@ -84,13 +68,15 @@ pub struct GaParams {
     pub popsize: usize,
     /// Maximal number of generations (>= 1).
     pub generations: usize,
-    /// Adaptive constant of crossover, C1 in P_dc (§2.4.1).
-    pub c1: f64,
-    /// Adaptive constant of mutation, C2 in P_dm (§2.5).
-    pub c2: f64,
-    /// Initial crossover probability Pc.
+    /// The adaptive constant C (§5.2): C1 and C2 where they are not given.
+    pub c: f64,
+    /// C1 of the crossover probability P_dc (§2.4.1); `None`: C.
+    pub c1: Option<f64>,
+    /// C2 of the mutation probability P_dm (§2.5); `None`: C.
+    pub c2: Option<f64>,
+    /// Initial crossover probability P_c.
     pub pc: f64,
-    /// Initial mutation probability Pm.
+    /// Initial mutation probability P_m.
     pub pm: f64,
     /// Stop when (f_max - f_min) <= eps * |f_max| (§2.6.2); `None` disables.
     pub eps: Option<f64>,
@@ -111,30 +97,17 @@ pub struct GaParams {
     pub progress_every: usize,
 }
 
-impl Default for GaParams {
-    fn default() -> Self {
-        GaParams {
-            popsize: 50,
-            generations: 2000,
-            c1: 0.4,
-            c2: 0.4,
-            pc: 0.55,
-            pm: 0.01,
-            eps: None,
-            init: Init::default(),
-            init_flips: None,
-            selection: Selection::default(),
-            tournament_size: 2,
-            mutation: MutationMode::default(),
-            local_search: LocalSearch::default(),
-            time_limit: None,
-            target_weight: None,
-            progress_every: 10,
-        }
-    }
-}
-
 impl GaParams {
+    /// C1 of P_dc (§2.4.1): `c1`, or C.
+    pub fn crossover_constant(&self) -> f64 {
+        self.c1.unwrap_or(self.c)
+    }
+
+    /// C2 of P_dm (§2.5): `c2`, or C.
+    pub fn mutation_constant(&self) -> f64 {
+        self.c2.unwrap_or(self.c)
+    }
+
     /// The stop rules and the progress period of a run (the convergence
     /// test of §2.6.2, `eps`, is the GA's own).
     pub fn budget(&self) -> Budget {
@@ -153,7 +126,8 @@ impl GaParams {
     pub fn debug_check(&self) {
         let unit = |v: f64| (0.0..=1.0).contains(&v);
         debug_assert!(self.popsize >= 2, "popsize >= 2");
-        debug_assert!(unit(self.c1) && unit(self.c2) && unit(self.pc) && unit(self.pm));
+        debug_assert!(unit(self.c) && unit(self.pc) && unit(self.pm));
+        debug_assert!(unit(self.crossover_constant()) && unit(self.mutation_constant()));
         debug_assert!(
             self.eps.is_none_or(|e| e >= 0.0 && e.is_finite()),
             "eps >= 0"
@@ -168,8 +142,8 @@ mod tests {
     use super::*;
     #[test]
     fn names_parse() {
-        assert!(Init::parse("random").is_err());
-        assert_eq!(Selection::parse("rank").unwrap(), Selection::Rank);
+        assert!("random".parse::<Init>().is_err());
+        assert_eq!("rank".parse::<Selection>().unwrap(), Selection::Rank);
         GaParams::default().debug_check();
     }
 }

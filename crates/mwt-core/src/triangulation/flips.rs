@@ -6,7 +6,6 @@
 //! every interior edge in slot order; after a flip the four outer edges of
 //! the quadrilateral are queued again.
 
-use crate::error::{MwtError, MwtResult};
 use crate::geometry::points::{Edge, Point, PointSet};
 use crate::geometry::weight::Weight;
 use crate::triangulation::mesh::{HalfEdge, Mesh};
@@ -14,26 +13,17 @@ use std::collections::VecDeque;
 
 /// The optional local search a metaheuristic applies to its solutions (the
 /// ACO's daemon action, the GA's hybrid step).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LocalSearch {
-    #[default]
     None,
     /// Edge-flip descent to a locally minimal triangulation ([`flip_descent`]).
     Flip,
 }
 
-impl LocalSearch {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "none" => Ok(LocalSearch::None),
-            "flip" => Ok(LocalSearch::Flip),
-            _ => Err(MwtError::param(
-                "local_search",
-                format!("unknown local search '{s}'; choose 'none' or 'flip'"),
-            )),
-        }
-    }
-}
+choices!(LocalSearch, "local_search", {
+    "none" => LocalSearch::None,
+    "flip" => LocalSearch::Flip,
+});
 
 /// Reusable buffers for [`flip_descent_mesh`] (no allocation per call once warm).
 #[derive(Debug, Default, Clone)]

@@ -2,19 +2,20 @@
 //! triangulation. The main loop, [`run`], is Algorithm 2 (§2.6):
 //!
 //! ```text
-//! initialise the population of size PopuSize
+//! initialise the population of size PopuSize        -> Gmwt::initialise
 //! while generation < generations:
-//!     repeat PopuSize/2 times:
+//!     repeat PopuSize/2 times:                       -> Gmwt::breed_offspring
 //!         select two strings, determine their polygon chromosomes
-//!         polygon crossover (P_dc) and mutation (P_dm)
+//!         polygon crossover (P_dc) and mutation (P_dm)   -> Breeder::breed
 //!         evaluate the offspring, store them
-//!     elitist selection (best of k replaces worst of k+1)
-//!     stop on the termination conditions (§2.6.2)
+//!     elitist selection (best of k replaces worst of k+1) -> Gmwt::elitist_selection
+//!     stop on the termination conditions (§2.6.2)    -> Gmwt::converged, Monitor
 //! ```
 //!
 //! One module per operator: [`encoding`] (§2.1), [`fitness`] (§2.2),
 //! [`selection`] (§2.3), [`crossover`] (§2.4, Algorithm 1), [`mutation`]
-//! (§2.5), [`adaptive`] (P_dc, P_dm), [`init`], [`params`].
+//! (§2.5), [`adaptive`] (P_dc, P_dm), [`init`]; [`population`] holds the
+//! strings of a generation, [`params`] the parameters.
 
 pub mod adaptive;
 pub mod crossover;
@@ -24,6 +25,7 @@ pub mod fitness;
 pub mod init;
 pub mod mutation;
 pub mod params;
+pub mod population;
 pub mod selection;
 
 use crate::error::MwtResult;
@@ -38,9 +40,10 @@ use crossover::{polygon_crossover, CrossoverOutcome, CrossoverScratch};
 use encoding::{Individual, PairIndex};
 use fitness::Lengths;
 use params::{GaParams, Init};
+use population::Population;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use selection::{best_index, elitist_replace, worst_index, Selector};
+use selection::{elitist_replace, Selector};
 
 pub use params::{MutationMode, Selection};
 
@@ -97,17 +100,6 @@ pub fn initial_population(
     Ok(pop)
 }
 
-/// Index of the lowest exact (fixed-point) weight, first on ties.
-fn fittest(pop: &[Individual]) -> usize {
-    let mut b = 0;
-    for (i, ind) in pop.iter().enumerate() {
-        if ind.fixed < pop[b].fixed {
-            b = i;
-        }
-    }
-    b
-}
-
 /// The GA's own trace series (contract 2: `population_mean`,
 /// `population_worst`, `crossovers`, `mutations`); row 0 is the initial
 /// population.
@@ -160,86 +152,189 @@ struct Counts {
     evaluations: u64,
 }
 
-/// One iteration of Algorithm 2's inner loop: polygon crossover of the
-/// parents with P_dc, mutation of each offspring with P_dm, optional local
-/// search, evaluation. `span` = (w_min, w_max) of the current population.
-#[allow(clippy::too_many_arguments)]
-fn breed(
-    prob: &GaInstance,
-    p: &GaParams,
-    w: Weight,
-    (p1, p2): (&Individual, &Individual),
-    (c1, c2): (&mut Individual, &mut Individual),
-    (w_min, w_max): (f64, f64),
-    ops: &mut Operators,
-    counts: &mut Counts,
-    rng: &mut Pcg64,
-) {
-    let pts = prob.ps.points();
-    // Polygon crossover with P_dc, f = the parents' mean fitness (§2.4.1).
-    let p_dc = adaptive_probability(
-        p.pc,
-        p.crossover_constant(),
-        0.5 * (p1.weight + p2.weight),
-        w_min,
-        w_max,
-    );
-    let mut crossed = false;
-    if rng.random_bool(p_dc) {
-        let diff = p1.bits.xor_count(&p2.bits);
-        if diff > 0 {
-            let r = rng.random_range(0..diff);
-            let k = p1.bits.nth_xor(&p2.bits, r).expect("r < diff");
-            let out = polygon_crossover(
-                p1,
-                p2,
-                &prob.pairs,
-                &prob.lengths,
-                k,
-                c1,
-                c2,
-                &mut ops.crossover,
+/// What breeding needs besides the parents and the slots of the offspring:
+/// the instance, the parameters, the reusable buffers of the operators and
+/// the run's one RNG.
+struct Breeder<'a> {
+    inst: &'a GaInstance<'a>,
+    p: &'a GaParams,
+    weight: Weight,
+    ops: Operators,
+    rng: Pcg64,
+}
+
+impl Breeder<'_> {
+    /// One iteration of Algorithm 2's inner loop: polygon crossover of the
+    /// parents with P_dc, mutation of each offspring with P_dm, optional
+    /// local search, evaluation. `(w_min, w_max)` is the span of the
+    /// current population's weights.
+    fn breed(
+        &mut self,
+        (p1, p2): (&Individual, &Individual),
+        (c1, c2): (&mut Individual, &mut Individual),
+        (w_min, w_max): (f64, f64),
+        counts: &mut Counts,
+    ) {
+        let (inst, p) = (self.inst, self.p);
+        let pts = inst.ps.points();
+        // Polygon crossover with P_dc, f = the parents' mean fitness (§2.4.1).
+        let f = 0.5 * (p1.weight + p2.weight);
+        let p_dc = adaptive_probability(p.pc, p.crossover_constant(), f, w_min, w_max);
+        let mut crossed = false;
+        if self.rng.random_bool(p_dc) {
+            let diff = p1.bits.xor_count(&p2.bits);
+            if diff > 0 {
+                let r = self.rng.random_range(0..diff);
+                let k = p1.bits.nth_xor(&p2.bits, r).expect("r < diff");
+                let (pairs, lengths) = (&inst.pairs, &inst.lengths);
+                let out =
+                    polygon_crossover(p1, p2, pairs, lengths, k, c1, c2, &mut self.ops.crossover);
+                crossed = out == CrossoverOutcome::Exchanged;
+            }
+        }
+        if crossed {
+            counts.crossovers += 1;
+        } else {
+            c1.copy_from(p1);
+            c2.copy_from(p2);
+        }
+        for c in [c1, c2] {
+            // Mutation with P_dm, f = this string's fitness (§2.5).
+            let p_dm = adaptive_probability(p.pm, p.mutation_constant(), c.weight, w_min, w_max);
+            let flips = mutation::mutate(
+                c,
+                p_dm,
+                p.mutation,
+                pts,
+                &inst.pairs,
+                &inst.lengths,
+                &mut self.ops.chosen,
+                &mut self.rng,
             );
-            crossed = out == CrossoverOutcome::Exchanged;
+            counts.mutations += flips as u64;
+            let mut changed = crossed || flips > 0;
+            if p.local_search == LocalSearch::Flip {
+                changed |= self.flip_descent(c) > 0;
+            }
+            // The weight was kept up to date incrementally (exact, fixed point).
+            c.refresh_weight(&inst.lengths);
+            counts.evaluations += u64::from(changed);
         }
     }
-    if crossed {
-        counts.crossovers += 1;
-    } else {
-        c1.copy_from(p1);
-        c2.copy_from(p2);
-    }
-    for c in [c1, c2] {
-        // Mutation with P_dm, f = this string's fitness (§2.5).
-        let p_dm = adaptive_probability(p.pm, p.mutation_constant(), c.weight, w_min, w_max);
-        let flips = mutation::mutate(
-            c,
-            p_dm,
-            p.mutation,
+
+    /// The optional hybrid step: flip descent on an offspring, its encoding
+    /// and weight kept in step. Returns the flips done.
+    fn flip_descent(&mut self, c: &mut Individual) -> usize {
+        let (pairs, lengths) = (&self.inst.pairs, &self.inst.lengths);
+        let bits = &mut c.bits;
+        let mut delta = 0i128;
+        let pts = self.inst.ps.points();
+        let flips = flip_descent_mesh(
+            &mut c.mesh,
             pts,
-            &prob.pairs,
-            &prob.lengths,
-            &mut ops.chosen,
-            rng,
-        );
-        counts.mutations += flips as u64;
-        let mut changed = crossed || flips > 0;
-        if p.local_search == LocalSearch::Flip {
-            let bits = &mut c.bits;
-            let (pairs, lengths) = (&prob.pairs, &prob.lengths);
-            let mut delta = 0i128;
-            let f = flip_descent_mesh(&mut c.mesh, pts, w, &mut ops.flips, |old, new| {
+            self.weight,
+            &mut self.ops.flips,
+            |old, new| {
                 let (ko, kn) = (pairs.index(old), pairs.index(new));
                 bits.clear(ko);
                 bits.set(kn);
                 delta += lengths.fixed_of(kn) - lengths.fixed_of(ko);
-            });
-            c.add_weight(delta, lengths);
-            changed |= f > 0;
+            },
+        );
+        c.add_weight(delta, lengths);
+        flips
+    }
+}
+
+/// The state of one run of Algorithm 2 between generations.
+struct Gmwt<'a> {
+    breeder: Breeder<'a>,
+    pop: Population,
+    /// The slots the next generation is bred into.
+    next: Population,
+    selector: Selector,
+    /// The exact weights of the offspring, for the elitist rule.
+    next_fixed: Vec<i128>,
+    evaluations: u64,
+}
+
+impl<'a> Gmwt<'a> {
+    /// Algorithm 2 (i): the initial population, every string evaluated.
+    fn initialise(
+        inst: &'a GaInstance<'a>,
+        p: &'a GaParams,
+        weight: Weight,
+        seed: u64,
+    ) -> MwtResult<Self> {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let pop = Population::new(initial_population(inst, p, &mut rng)?);
+        let ops = Operators {
+            crossover: CrossoverScratch::default(),
+            flips: FlipScratch::default(),
+            chosen: Vec::new(),
+        };
+        Ok(Gmwt {
+            breeder: Breeder {
+                inst,
+                p,
+                weight,
+                ops,
+                rng,
+            },
+            next: pop.clone(),
+            pop,
+            selector: Selector::default(),
+            next_fixed: vec![0; p.popsize],
+            evaluations: p.popsize as u64,
+        })
+    }
+
+    /// Repeat PopuSize/2 times: select two strings, cross them over and
+    /// mutate the offspring, evaluate them (into the next generation's slots).
+    fn breed_offspring(&mut self) -> Counts {
+        let p = self.breeder.p;
+        let span = self.pop.span();
+        let weights = self.pop.weights();
+        self.selector
+            .prepare(p.selection, weights, self.breeder.inst.lengths.total());
+        let mut counts = Counts::default();
+        for children in self.next.offspring_pairs() {
+            let rng = &mut self.breeder.rng;
+            let (i, j) = self
+                .selector
+                .pick_pair(p.selection, weights, p.tournament_size, rng);
+            let members = self.pop.members();
+            self.breeder
+                .breed((&members[i], &members[j]), children, span, &mut counts);
         }
-        // The weight was kept up to date incrementally (exact, fixed point).
-        c.refresh_weight(&prob.lengths);
-        counts.evaluations += u64::from(changed);
+        self.next.offspring_done();
+        self.evaluations += counts.evaluations;
+        counts
+    }
+
+    /// Elitist selection (§2.3): the best string of this generation replaces
+    /// the worst of the next unless the next has one as good; the next
+    /// generation becomes the current one.
+    fn elitist_selection(&mut self) {
+        let best = self.pop.fittest();
+        for (fx, ind) in self.next_fixed.iter_mut().zip(self.next.members()) {
+            *fx = ind.fixed;
+        }
+        if let Some(j) = elitist_replace(self.pop.members()[best].fixed, &self.next_fixed) {
+            self.next.member_mut(j).copy_from(&self.pop.members()[best]);
+            self.next.offspring_done();
+        }
+        std::mem::swap(&mut self.pop, &mut self.next);
+    }
+
+    /// The termination condition of §2.6.2: (f_max - f_min) <= eps |f_max|.
+    fn converged(&self) -> bool {
+        let (lo, hi) = self.pop.span();
+        let total = self.breeder.inst.lengths.total();
+        self.breeder
+            .p
+            .eps
+            .is_some_and(|eps| hi - lo <= eps * (total - lo).abs())
     }
 }
 
@@ -255,7 +350,7 @@ pub fn run(
     run_observed(ps, w, seed, p, progress, |_, _, _| {})
 }
 
-/// [`run`] with an observer `observe(generation, population, problem)`
+/// [`run`] with an observer `observe(generation, population, instance)`
 /// called on the initial population and after every generation (tests use
 /// it to check every string).
 pub fn run_observed(
@@ -268,84 +363,26 @@ pub fn run_observed(
 ) -> MwtResult<Outcome> {
     p.debug_check();
     let mut monitor = Monitor::start(p.budget(), progress);
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let prob = GaInstance::new(ps, w);
-    let total = prob.lengths.total();
-
-    let mut pop = initial_population(&prob, p, &mut rng)?;
-    // Offspring come in pairs: an odd popsize gets one spare slot.
-    let slots = p.popsize.div_ceil(2) * 2;
-    if slots > pop.len() {
-        pop.push(pop[0].clone());
-    }
-    let mut next: Vec<Individual> = pop.clone();
-    let mut evaluations = p.popsize as u64;
+    let inst = GaInstance::new(ps, w);
+    let mut ga = Gmwt::initialise(&inst, p, w, seed)?;
     let mut series = Series::default();
-    let lo = series.record(&pop[..p.popsize], 0, 0);
-    monitor.record_initial(evaluations, lo);
-    observe(0, &pop[..p.popsize], &prob);
-
-    let mut weights: Vec<f64> = pop[..p.popsize].iter().map(|i| i.weight).collect();
-    let mut next_fixed: Vec<i128> = vec![0; p.popsize];
-    let mut selector = Selector::default();
-    let mut ops = Operators {
-        crossover: CrossoverScratch::default(),
-        flips: FlipScratch::default(),
-        chosen: Vec::new(),
-    };
-    let mut generation = 0;
-
+    monitor.record_initial(ga.evaluations, series.record(ga.pop.members(), 0, 0));
+    observe(0, ga.pop.members(), &inst);
     let stop = loop {
-        let w_min = weights[best_index(&weights)];
-        let w_max = weights[worst_index(&weights)];
-        selector.prepare(p.selection, &weights, total);
-        let mut counts = Counts::default();
-        for pair in next.chunks_exact_mut(2) {
-            let (i, j) = selector.pick_pair(p.selection, &weights, p.tournament_size, &mut rng);
-            let [c1, c2] = pair else { unreachable!() };
-            let span = (w_min, w_max);
-            breed(
-                &prob,
-                p,
-                w,
-                (&pop[i], &pop[j]),
-                (c1, c2),
-                span,
-                &mut ops,
-                &mut counts,
-                &mut rng,
-            );
-        }
-        evaluations += counts.evaluations;
-        // Elitist selection (§2.3).
-        let prev_best = fittest(&pop[..p.popsize]);
-        for (fx, ind) in next_fixed.iter_mut().zip(&next) {
-            *fx = ind.fixed;
-        }
-        if let Some(j) = elitist_replace(pop[prev_best].fixed, &next_fixed) {
-            next[j].copy_from(&pop[prev_best]);
-        }
-        std::mem::swap(&mut pop, &mut next);
-        for (wt, ind) in weights.iter_mut().zip(&pop) {
-            *wt = ind.weight;
-        }
-        generation += 1;
-        series.record(&pop[..p.popsize], counts.crossovers, counts.mutations);
-        observe(generation, &pop[..p.popsize], &prob);
-
-        // Termination (§2.6.2) and the optional budgets.
-        let lo = weights[best_index(&weights)];
-        let hi = weights[worst_index(&weights)];
-        let converged = p.eps.is_some_and(|eps| hi - lo <= eps * (total - lo).abs());
-        if let Some(stop) = monitor.end_iteration(evaluations, lo, converged) {
+        let counts = ga.breed_offspring();
+        ga.elitist_selection();
+        let best = series.record(ga.pop.members(), counts.crossovers, counts.mutations);
+        observe(monitor.iterations() + 1, ga.pop.members(), &inst);
+        if let Some(stop) = monitor.end_iteration(ga.evaluations, best, ga.converged()) {
             break stop;
         }
     };
-    let b = fittest(&pop[..p.popsize]);
-    let per_ind = pop[b].bits.words().len() * 8 + pop[b].mesh.num_half_edges() * 8 + ps.len() * 4;
-    let memory_bytes = 2 * p.popsize * per_ind + prob.pairs.len() * (8 + 8);
-    let edges = pop[b].edges(&prob.pairs);
-    let weight = prob.lengths.weight(&pop[b].bits);
+    // ReturnBest: the fittest string of the final population.
+    let best = &ga.pop.members()[ga.pop.fittest()];
+    let per_string = best.bits.words().len() * 8 + best.mesh.num_half_edges() * 8 + ps.len() * 4;
+    let memory_bytes = 2 * p.popsize * per_string + inst.pairs.len() * (8 + 8);
+    let edges = best.edges(&inst.pairs);
+    let weight = inst.lengths.weight(&best.bits);
     let info = vec![("memory_bytes", Value::U64(memory_bytes as u64))];
-    Ok(monitor.finish(edges, weight, evaluations, stop, series.columns(), info))
+    Ok(monitor.finish(edges, weight, ga.evaluations, stop, series.columns(), info))
 }

@@ -111,6 +111,17 @@ PARAMS = (
         doc="edges an ant may add: all pairs (n up to ~340), local (Delaunay + 10 nearest "
         "neighbours) or diamond (diamond-test survivors + Delaunay), for large n",
     ),
+    ParamSpec(
+        "start",
+        str,
+        "rng",
+        choices=("rng", "skeleton", "beta_skeleton", "none"),
+        symbol="S_0",
+        key_omit_default=True,
+        doc="start edges of every ant: rng (the paper), skeleton (the LMT-skeleton under the "
+        "run's weight, in every MWT), beta_skeleton (Cheng-Xu beta = 1.1769, in every "
+        "Euclidean MWT; euclidean only) or none (docs/aco.md)",
+    ),
     common("time_limit"),
     common("target_weight"),
     common("stagnation"),
@@ -119,19 +130,23 @@ PARAMS = (
 
 #: The parameters of the per-instance precomputation (``_core.AcoInstance``);
 #: the others go to each run.
-INSTANCE_PARAMS = ("candidates",)
+INSTANCE_PARAMS = ("candidates", "start")
 
 _CACHE: OrderedDict[tuple[str, ...], _core.AcoInstance] = OrderedDict()
 _CACHE_SIZE = 8
 
 
-def aco_instance(points: np.ndarray, candidates: str = "all") -> _core.AcoInstance:
-    """The (cached) precomputation of ``points`` for the candidate set."""
+def aco_instance(
+    points: np.ndarray, candidates: str = "all", start: str = "rng", weight: str = "euclidean"
+) -> _core.AcoInstance:
+    """The (cached) precomputation of ``points`` for the candidate set and the
+    start edges (the LMT-skeleton start depends on the weight, the others not)."""
     pts = np.ascontiguousarray(points, dtype=np.float64)
-    key = (hashlib.sha256(pts.tobytes()).hexdigest() + f":{pts.shape[0]}", candidates)
+    digest = hashlib.sha256(pts.tobytes()).hexdigest() + f":{pts.shape[0]}"
+    key = (digest, candidates, start, weight if start == "skeleton" else "")
     inst = _CACHE.get(key)
     if inst is None:
-        inst = _core.AcoInstance(pts, candidates)
+        inst = _core.AcoInstance(pts, candidates, start, weight)
         _CACHE[key] = inst
         while len(_CACHE) > _CACHE_SIZE:
             _CACHE.popitem(last=False)
@@ -140,8 +155,17 @@ def aco_instance(points: np.ndarray, candidates: str = "all") -> _core.AcoInstan
     return inst
 
 
+def _relations(p: dict[str, Any], weight: str | None, where: str) -> None:
+    if p["start"] == "beta_skeleton" and weight not in (None, "euclidean"):
+        raise ValueError(
+            f"{where}start = 'beta_skeleton': allowed only with weight=euclidean (the "
+            "beta-skeleton is proven to lie in every MWT for the Euclidean weight only); "
+            "use start = 'skeleton'"
+        )
+
+
 def _run(pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any) -> dict[str, Any]:
-    inst = aco_instance(pts, p.candidates)
+    inst = aco_instance(pts, p.candidates, p.start, weight)
     params = {k: v for k, v in dataclasses.asdict(p).items() if k not in INSTANCE_PARAMS}
     with progress_callback(progress, desc="aco", unit="cycle") as callback:
         out = inst.run(weight, seed, params, progress=callback)
@@ -157,6 +181,7 @@ SPEC = register(
         True,
         "ACO-MWT ant system (Dorzán et al.)",
         version=1,
+        relations=_relations,
         rust=RustStruct("crates/mwt-core/src/aco/defaults.rs", "AcoParams", INSTANCE_PARAMS),
     )
 )

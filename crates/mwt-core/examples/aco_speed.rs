@@ -1,6 +1,6 @@
 //! Quick timing of the ACO pieces: `cargo run --release --example aco_speed -- 160`.
 use mwt_core::aco::crossing::CrossingTable;
-use mwt_core::aco::{AcoInstance, AcoParams, CandidateSet, Criterion};
+use mwt_core::aco::{AcoInstance, AcoParams, CandidateSet, Criterion, Start};
 use mwt_core::protocol::Value;
 use mwt_core::{Point, PointSet, Weight};
 use rand::{Rng, SeedableRng};
@@ -49,7 +49,7 @@ fn main() {
         );
     }
     let t = Instant::now();
-    let inst = AcoInstance::new(ps, mode).unwrap();
+    let inst = AcoInstance::new(ps, mode, Start::Rng).unwrap();
     let g = inst.graph();
     println!(
         "instance: {:.3} s, start {} edges, {} candidates, conflicts/cand {:.1}, target {}, {} KB",

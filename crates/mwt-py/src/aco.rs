@@ -1,12 +1,12 @@
 //! Binding of the ACO (mwt_core::aco): a Python class holding the
 //! per-instance precomputation, whose `run` releases the GIL.
 
-use crate::convert::{points_from_array, to_py_err};
+use crate::convert::{edges_to_array, points_from_array, to_py_err};
 use crate::params::Params;
 use crate::protocol::{outcome_dict, run_observed};
-use mwt_core::aco::{AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion};
+use mwt_core::aco::{AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Start};
 use mwt_core::Weight;
-use numpy::PyReadonlyArray2;
+use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -47,13 +47,28 @@ fn aco_params(params: &Bound<'_, PyDict>) -> PyResult<AcoParams> {
 
 #[pymethods]
 impl PyAcoInstance {
+    /// The precomputation for the candidate set and the start edges (`start
+    /// = "skeleton"` is the LMT-skeleton under `weight`, which it needs).
     #[new]
-    #[pyo3(signature = (points, candidates = "all"))]
-    fn new(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, candidates: &str) -> PyResult<Self> {
+    #[pyo3(signature = (points, candidates = "all", start = "rng", weight = None))]
+    fn new(
+        py: Python<'_>,
+        points: PyReadonlyArray2<'_, f64>,
+        candidates: &str,
+        start: &str,
+        weight: Option<&str>,
+    ) -> PyResult<Self> {
         let ps = points_from_array(&points)?;
         let mode: CandidateSet = candidates.parse().map_err(to_py_err)?;
+        if start == "skeleton" && weight.is_none() {
+            return Err(PyValueError::new_err(
+                "start='skeleton' is the LMT-skeleton under one weight: pass weight=",
+            ));
+        }
+        let w = Weight::parse(weight.unwrap_or("euclidean")).map_err(to_py_err)?;
+        let start = Start::named(start, w).map_err(to_py_err)?;
         let inner = py
-            .detach(|| CoreInstance::new(ps, mode))
+            .detach(|| CoreInstance::new(ps, mode, start))
             .map_err(to_py_err)?;
         Ok(PyAcoInstance {
             inner: Arc::new(inner),
@@ -69,10 +84,15 @@ impl PyAcoInstance {
     fn n_candidates(&self) -> usize {
         self.inner.graph().len()
     }
-    /// Number of RNG (start) edges.
+    /// Number of start edges S_0.
     #[getter]
     fn n_start_edges(&self) -> usize {
         self.inner.graph().start.len()
+    }
+    /// The start edges S_0 (m x 2, int32, sorted).
+    #[getter]
+    fn start_edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        edges_to_array(py, &self.inner.graph().start)
     }
     /// Bytes held by the precomputation.
     #[getter]
@@ -108,6 +128,12 @@ impl PyAcoInstance {
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let w = Weight::parse(weight).map_err(to_py_err)?;
+        if !self.inner.start().fits(w) {
+            return Err(PyValueError::new_err(format!(
+                "these start edges ({:?}) are not for the {weight} weight",
+                self.inner.start()
+            )));
+        }
         let params = aco_params(params)?;
         let inst = self.inner.clone();
         let (outcome, interrupted) =

@@ -355,9 +355,10 @@ mod tests {
         // plus collinear points on a row
         v.extend((0..6).map(|k| crate::Point::new(100.0 + 50.0 * k as f64, 1200.0)));
         let ps = PointSet::new(v).unwrap();
+        let s0 = crate::aco::rng_graph::relative_neighbourhood_graph(&ps).unwrap();
         for g in [
-            ConstructionGraph::all(&ps).unwrap(),
-            ConstructionGraph::local(&ps, 6).unwrap(),
+            ConstructionGraph::all(&ps, s0.clone()).unwrap(),
+            ConstructionGraph::local(&ps, 6, s0.clone()).unwrap(),
         ] {
             let choice = vec![1.0; g.len()];
             let init = AntState::initial(&g);

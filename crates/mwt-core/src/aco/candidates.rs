@@ -17,7 +17,6 @@
 //!   completed by a constrained Delaunay triangulation (see `build_solution`).
 
 use crate::aco::crossing::CrossingTable;
-use crate::aco::rng_graph::relative_neighbourhood_graph;
 use crate::error::MwtResult;
 use crate::geometry::hull::triangulation_edge_count;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
@@ -31,7 +30,7 @@ use std::collections::HashMap;
 #[derive(Debug, Clone)]
 pub struct ConstructionGraph {
     n: usize,
-    /// S_0: the RNG edges, sorted.
+    /// S_0: the start edges (the RNG by default), sorted.
     pub start: Vec<Edge>,
     /// Candidate edges: usable, not in S_0, conflicting with no S_0 edge.
     /// Numbered along a Z-order curve of their midpoints (see `rank`).
@@ -77,15 +76,15 @@ fn morton(x: u32, y: u32) -> u32 {
 pub const DENSE_ROWS_MAX_BYTES: usize = 64 << 20;
 
 impl ConstructionGraph {
-    /// All pairs, exact feasibility through the all-pairs crossing table.
-    pub fn all(ps: &PointSet) -> MwtResult<Self> {
+    /// All pairs, exact feasibility through the all-pairs crossing table,
+    /// after the non-crossing `start` edges (sorted; see [`super::start`]).
+    pub fn all(ps: &PointSet, start: Vec<Edge>) -> MwtResult<Self> {
         let table = CrossingTable::new(ps)?;
-        Self::from_table(ps, &table)
+        Self::from_table(ps, &table, start)
     }
 
     /// As [`Self::all`] with a table already built for `ps`.
-    pub fn from_table(ps: &PointSet, table: &CrossingTable) -> MwtResult<Self> {
-        let start = relative_neighbourhood_graph(ps)?;
+    pub fn from_table(ps: &PointSet, table: &CrossingTable, start: Vec<Edge>) -> MwtResult<Self> {
         let m = table.pairs();
         let words = table.words_per_row();
         let mut blocked: Vec<u64> = table.unusable_bits().to_vec();
@@ -132,7 +131,7 @@ impl ConstructionGraph {
     }
 
     /// Delaunay edges plus the k nearest neighbours of every point.
-    pub fn local(ps: &PointSet, k: usize) -> MwtResult<Self> {
+    pub fn local(ps: &PointSet, k: usize, start: Vec<Edge>) -> MwtResult<Self> {
         let pts = ps.points();
         let grid = NeighbourGrid::new(pts);
         let mut pool: Vec<Edge> = delaunay(ps)?;
@@ -141,22 +140,21 @@ impl ConstructionGraph {
                 pool.push(Edge::new(i as u32, j as u32));
             }
         }
-        Self::from_pool(ps, pool)
+        Self::from_pool(ps, pool, start)
     }
 
     /// The edges passing the diamond test (`crate::exact::diamond`, a necessary
     /// condition for the Euclidean MWT) plus the Delaunay edges.
-    pub fn diamond(ps: &PointSet) -> MwtResult<Self> {
+    pub fn diamond(ps: &PointSet, start: Vec<Edge>) -> MwtResult<Self> {
         let mut pool = crate::exact::diamond::diamond_candidates(ps);
         pool.extend(delaunay(ps)?);
-        Self::from_pool(ps, pool)
+        Self::from_pool(ps, pool, start)
     }
 
     /// Restricted candidates from any pool of point pairs; sparse conflict
     /// lists found through a uniform grid.
-    pub fn from_pool(ps: &PointSet, mut pool: Vec<Edge>) -> MwtResult<Self> {
+    pub fn from_pool(ps: &PointSet, mut pool: Vec<Edge>, start: Vec<Edge>) -> MwtResult<Self> {
         let pts = ps.points();
-        let start = relative_neighbourhood_graph(ps)?;
         let grid = NeighbourGrid::new(pts);
         pool.sort_unstable();
         pool.dedup();

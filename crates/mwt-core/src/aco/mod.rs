@@ -11,9 +11,10 @@
 //! ReturnBestSolution
 //! ```
 //!
-//! An [`AcoInstance`] holds everything that depends on the points only (RNG
-//! start, candidate edges, conflict lists) and is reused by any number of
-//! runs with different seeds, weights and parameters.
+//! An [`AcoInstance`] holds everything that depends on the points (the start
+//! edges S_0 of [`start`], candidate edges, conflict lists) and is reused by
+//! any number of runs with different seeds and parameters (and weights, but
+//! for the LMT-skeleton start, which is the skeleton under one weight).
 
 pub mod build_solution;
 pub mod candidates;
@@ -24,6 +25,7 @@ pub mod params;
 pub mod pheromone;
 pub mod rng_graph;
 pub mod select_point;
+pub mod start;
 
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
@@ -39,6 +41,7 @@ pub use params::{AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope
 use pheromone::{heuristic_values, update_trails, Pheromone};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
+pub use start::Start;
 
 /// k of the `local` candidate set (k nearest neighbours, plus Delaunay).
 pub const LOCAL_K: usize = 10;
@@ -50,15 +53,17 @@ pub struct AcoInstance {
     graph: ConstructionGraph,
     init: AntState,
     mode: CandidateSet,
+    start: Start,
 }
 
 impl AcoInstance {
-    /// Precompute the RNG start and the candidate graph.
-    pub fn new(ps: PointSet, mode: CandidateSet) -> MwtResult<Self> {
+    /// Precompute the start edges and the construction graph.
+    pub fn new(ps: PointSet, mode: CandidateSet, start: Start) -> MwtResult<Self> {
+        let s0 = start.edges(&ps)?;
         let graph = match mode {
-            CandidateSet::All => ConstructionGraph::all(&ps)?,
-            CandidateSet::Local => ConstructionGraph::local(&ps, LOCAL_K)?,
-            CandidateSet::Diamond => ConstructionGraph::diamond(&ps)?,
+            CandidateSet::All => ConstructionGraph::all(&ps, s0)?,
+            CandidateSet::Local => ConstructionGraph::local(&ps, LOCAL_K, s0)?,
+            CandidateSet::Diamond => ConstructionGraph::diamond(&ps, s0)?,
         };
         let init = AntState::initial(&graph);
         Ok(AcoInstance {
@@ -66,6 +71,7 @@ impl AcoInstance {
             graph,
             init,
             mode,
+            start,
         })
     }
 
@@ -77,6 +83,9 @@ impl AcoInstance {
     }
     pub fn mode(&self) -> CandidateSet {
         self.mode
+    }
+    pub fn start(&self) -> Start {
+        self.start
     }
     /// Bytes held by the precomputation.
     pub fn bytes(&self) -> usize {
@@ -171,6 +180,11 @@ impl AcoInstance {
         progress: Progress<'_>,
     ) -> Outcome {
         params.debug_check();
+        assert!(
+            self.start.fits(weight),
+            "start edges {:?} used under the {weight:?} weight",
+            self.start
+        );
         let mut monitor = Monitor::start(params.budget(), progress);
         let mut colony = Colony::new(self, params, weight, seed);
         let stop = loop {

@@ -37,7 +37,7 @@ fn small(cycles: usize) -> AcoParams {
 #[test]
 fn run_is_valid_deterministic_and_monotone() {
     let ps = uniform(40, 5);
-    let inst = AcoInstance::new(ps.clone(), CandidateSet::All).unwrap();
+    let inst = AcoInstance::new(ps.clone(), CandidateSet::All, Start::Rng).unwrap();
     let p = small(30);
     let a = inst.run(&p, Weight::Squared, 1, &mut |_| true);
     let b = inst.run(&p, Weight::Squared, 1, &mut |_| true);
@@ -68,7 +68,7 @@ fn run_is_valid_deterministic_and_monotone() {
 fn beats_delaunay_with_the_papers_best_setting() {
     for seed in 0..3 {
         let ps = uniform(40, 100 + seed);
-        let inst = AcoInstance::new(ps.clone(), CandidateSet::All).unwrap();
+        let inst = AcoInstance::new(ps.clone(), CandidateSet::All, Start::Rng).unwrap();
         let dw = total_weight(ps.points(), &inst.graph().delaunay, Weight::Squared);
         let p = AcoParams {
             cycles: 40,
@@ -82,7 +82,7 @@ fn beats_delaunay_with_the_papers_best_setting() {
 #[test]
 fn local_candidates_are_valid() {
     let ps = uniform(120, 9);
-    let inst = AcoInstance::new(ps.clone(), CandidateSet::Local).unwrap();
+    let inst = AcoInstance::new(ps.clone(), CandidateSet::Local, Start::Rng).unwrap();
     for crit in [
         Criterion::Random,
         Criterion::MostFeasible,
@@ -100,7 +100,7 @@ fn local_candidates_are_valid() {
 #[test]
 fn optional_stops() {
     let ps = uniform(30, 2);
-    let inst = AcoInstance::new(ps, CandidateSet::All).unwrap();
+    let inst = AcoInstance::new(ps, CandidateSet::All, Start::Rng).unwrap();
     let r = inst.run(
         &AcoParams {
             target_weight: Some(f64::INFINITY),
@@ -159,7 +159,7 @@ fn rho_one_trails_depend_only_on_the_last_cycle() {
     // Property on the real colony: after a cycle with rho = 1 and no elitism,
     // the trails equal the deposit of that cycle's ants, whatever came before.
     let ps = uniform(25, 4);
-    let inst = AcoInstance::new(ps, CandidateSet::All).unwrap();
+    let inst = AcoInstance::new(ps, CandidateSet::All, Start::Rng).unwrap();
     let p = AcoParams {
         rho: 1.0,
         elitist: false,
@@ -184,7 +184,7 @@ fn rho_one_trails_depend_only_on_the_last_cycle() {
 fn flip_local_search_and_diamond_candidates() {
     let ps = uniform(60, 12);
     for mode in [CandidateSet::All, CandidateSet::Diamond] {
-        let inst = AcoInstance::new(ps.clone(), mode).unwrap();
+        let inst = AcoInstance::new(ps.clone(), mode, Start::Rng).unwrap();
         for scope in [LocalSearchScope::EveryAnt, LocalSearchScope::IterationBest] {
             let p = AcoParams {
                 local_search: LocalSearch::Flip,

@@ -99,11 +99,13 @@ pub struct GaParams {
 
 impl GaParams {
     /// C1 of P_dc (§2.4.1): `c1`, or C.
+    #[inline]
     pub fn crossover_constant(&self) -> f64 {
         self.c1.unwrap_or(self.c)
     }
 
     /// C2 of P_dm (§2.5): `c2`, or C.
+    #[inline]
     pub fn mutation_constant(&self) -> f64 {
         self.c2.unwrap_or(self.c)
     }

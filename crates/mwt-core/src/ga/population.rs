@@ -36,17 +36,20 @@ impl Population {
     }
 
     /// The PopuSize strings.
+    #[inline]
     pub fn members(&self) -> &[Individual] {
         &self.slots[..self.size]
     }
 
     /// Their weights, in the same order.
+    #[inline]
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
 
     /// The lowest and the highest weight (the span of the adaptive
     /// probabilities, §2.4.1).
+    #[inline]
     pub fn span(&self) -> (f64, f64) {
         (
             self.weights[best_index(&self.weights)],
@@ -55,6 +58,7 @@ impl Population {
     }
 
     /// Index of the lowest exact (fixed-point) weight, first on ties.
+    #[inline]
     pub fn fittest(&self) -> usize {
         let members = self.members();
         let mut b = 0;
@@ -68,6 +72,7 @@ impl Population {
 
     /// The slots in pairs, for the offspring of one generation (the spare
     /// slot included); call [`Self::offspring_done`] after writing them.
+    #[inline]
     pub fn offspring_pairs(&mut self) -> impl Iterator<Item = (&mut Individual, &mut Individual)> {
         self.slots.chunks_exact_mut(2).map(|pair| {
             let [a, b] = pair else { unreachable!() };
@@ -76,6 +81,7 @@ impl Population {
     }
 
     /// The offspring are written: refresh the weights.
+    #[inline]
     pub fn offspring_done(&mut self) {
         for (w, ind) in self.weights.iter_mut().zip(&self.slots) {
             *w = ind.weight;
@@ -83,6 +89,7 @@ impl Population {
     }
 
     /// The member `j`.
+    #[inline]
     pub fn member_mut(&mut self, j: usize) -> &mut Individual {
         assert!(j < self.size);
         &mut self.slots[j]

@@ -49,7 +49,9 @@ hydra:
         mwt run +experiment=dorzan2012 -m hydra/launcher=slurm runner.shards=64   a SLURM job array
         --force reruns stored runs, --dry-run only plans; records: <base>/<name>/runs/, mwt.load_runs(name)
     footer: |-
-      Exit status: 0 if every run is stored as ok, 1 if a run failed or the config is invalid.
+      Exit status: 0 if every run is stored as ok, 1 if a run failed or the config is invalid, 2 for a bad name.
   callbacks:
+    check_study_name:  # first: before Hydra creates <base>/<name>/hydra/
+      _target_: mwt.runner.callbacks.CheckStudyName
     study_summary:
       _target_: mwt.runner.callbacks.StudySummary

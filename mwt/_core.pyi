@@ -8,6 +8,10 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+#: Largest accepted |coordinate|, 2^201 (crates/mwt-core/src/points.rs).
+COORD_MAX: float
+#: Smallest accepted nonzero |coordinate|, 2^-142.
+COORD_MIN: float
 
 def check_points(points: npt.NDArray[np.float64]) -> None: ...
 def convex_hull(points: npt.NDArray[np.float64]) -> list[int]: ...

@@ -32,9 +32,12 @@ from typing import Any
 
 import numpy as np
 
+from mwt.store.files import StoreError
+
 EXIT_OK = 0
 EXIT_FAILURE = 1
 EXIT_BAD_INPUT = 2
+EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, as a shell reports a command killed by it
 
 FORWARDED = {
     "run": ("mwt.runner.app", "the experiment runner"),
@@ -57,10 +60,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(args_list)
     try:
-        return int(args.func(args))
+        code = int(args.func(args))
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        return _closed_pipe()
     except CliError as exc:
         return _fail(str(exc), exc.code)
-    except ValueError as exc:  # InstanceError, parameter and solver errors
+    except (ValueError, StoreError) as exc:  # InstanceError, parameters, solvers, studies
         return _fail(str(exc), EXIT_BAD_INPUT)
     except OSError as exc:
         where = f"{exc.filename}: " if exc.filename else ""
@@ -69,6 +76,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("MWT_DEBUG"):
             raise
         return _fail(f"internal error: {type(exc).__name__}: {exc} (MWT_DEBUG=1 for details)", 1)
+
+
+def _closed_pipe() -> int:
+    """The reader of stdout went away (``mwt instances list | head``): stop quietly.
+
+    stdout is pointed at /dev/null so that the interpreter's final flush does
+    not complain either; the status is the shell's for a SIGPIPE'd command.
+    """
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+    return EXIT_BROKEN_PIPE
 
 
 def _fail(message: str, code: int) -> int:
@@ -354,6 +373,9 @@ def _write_all(outputs: list[tuple[Path, bytes]]) -> None:
     """Write every output atomically; if one fails, remove the ones already written."""
     from mwt.atomic import atomic_write_bytes
 
+    for path, _ in outputs:
+        if path.is_dir():
+            raise CliError(f"{path}: is a folder; give a file name (e.g. {path / 'out'}.json)")
     written: list[Path] = []
     try:
         for path, data in outputs:

@@ -21,7 +21,7 @@ def read_edges(path: str | os.PathLike[str], n: int) -> np.ndarray:
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a BOM is dropped
     except (OSError, UnicodeDecodeError) as exc:
         raise InstanceError(f"cannot read edges: {exc}", path) from None
     if p.suffix.lower() == ".json":

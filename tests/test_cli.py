@@ -150,7 +150,7 @@ BAD_INPUTS = [
     ),
     ("nan.txt", SQUARE + "nan 2\n", [], 2, r"nan.txt:5: non-finite coordinate"),
     ("inf.txt", "0 0\n-inf 1\n0 1\n", [], 2, r"inf.txt:2: non-finite coordinate"),
-    ("big.txt", SQUARE + "1e200 1\n", [], 2, r"big.txt:5: coordinate \(1e\+200, 1.0\) exceeds"),
+    ("big.txt", SQUARE + "1e200 1\n", [], 2, r"big.txt:5: coordinate \(1e\+200, 1.0\) is out of"),
     ("bad.txt", SQUARE + "1 two\n", [], 2, r"bad.txt:5: not a number: 'two'"),
     ("short.tsp", TSP.format(ewt="EUC_2D") + "1 0 0\n2 1 0\n", [], 2, r"short.tsp:7: truncated"),
     (

@@ -99,6 +99,41 @@ def test_sigkill_of_a_forked_worker_fails_the_launch_cleanly_then_resume(tmp_pat
     _assert_store_clean(tmp_path, "w", total)
 
 
+def _alive(pid: int) -> bool:
+    """Is ``pid`` a live process (not gone, not a zombie waiting for its reaper)?"""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except FileNotFoundError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+
+
+def test_sigkill_of_the_local_launcher_kills_its_workers(tmp_path):
+    local = ["-m", "runner.shards=2", "hydra/launcher=local"]
+    # Output to a file, not a pipe: surviving workers would hold a pipe open.
+    log = (tmp_path / "launcher.log").open("w")
+    proc = cli(tmp_path, [*BIG, "name=o", *local], stdout=log, stderr=subprocess.STDOUT)
+    children = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+    deadline = time.monotonic() + 240
+    while len(record_files(tmp_path, "o")) < 2:
+        assert proc.poll() is None, (tmp_path / "launcher.log").read_text()
+        assert time.monotonic() < deadline, "study made no progress"
+        time.sleep(0.005)
+    workers = [int(w) for w in children.read_text().split()]
+    assert len(workers) == 2, workers
+    proc.send_signal(signal.SIGKILL)  # the launcher only
+    proc.wait()
+    log.close()
+    deadline = time.monotonic() + 10
+    while any(map(_alive, workers)) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    survivors = [w for w in workers if _alive(w)]
+    for w in survivors:  # do not leave them running whatever the verdict
+        os.kill(w, signal.SIGKILL)
+    assert not survivors, "workers outlived their launcher"
+    assert len(record_files(tmp_path, "o")) < 30  # they did not finish the study
+
+
 STUDY = ["solver=delaunay", "instance.n=[20,30]", "instance.seed=[0,1,2]", "weight=squared"]
 LAUNCHERS = {
     # mwt's launcher: workers forked from the launching process (one per shard and core)

@@ -81,7 +81,9 @@ def test_dedupe_keeps_the_first_and_records_the_rest(tmp_path):
         ("line.txt", "0 0\n1 1\n2 2\n5 5\n", "line.txt: all 4 points are collinear"),
         ("nan.txt", TRIANGLE + "nan 3\n", r"nan.txt:4: non-finite coordinate \(nan, 3.0\)"),
         ("inf.txt", "0 0\ninf 1\n0 1\n", r"inf.txt:2: non-finite coordinate"),
-        ("big.txt", TRIANGLE + "1e200 0\n", r"big.txt:4: coordinate \(1e\+200, 0.0\) exceeds"),
+        ("big.txt", TRIANGLE + "1e200 0\n", r"big.txt:4: coordinate \(1e\+200, 0.0\) is out of "),
+        ("huge.txt", TRIANGLE + "1e100 0\n", r"huge.txt:4: .*0 or 2\^-142 <= \|c\| <= 2\^201"),
+        ("tiny.txt", TRIANGLE + "1e-170 0\n", r"tiny.txt:4: coordinate \(1e-170, 0.0\) is out of"),
         ("word.txt", TRIANGLE + "1 abc\n", r"word.txt:4: not a number: 'abc'"),
         ("three.txt", TRIANGLE + "1 2 3\n", r"three.txt:4: expected 2 coordinates 'x y', got 3"),
         ("late.txt", TRIANGLE + "x y\n", r"late.txt:4: not a number: 'x'"),
@@ -224,7 +226,10 @@ def test_bulk_parser_rounds_exactly_like_python_float(tmp_path):
     assert read_raw(write(tmp_path, "b.csv", csv_text)).array().tobytes() == expected[:-2].tobytes()
 
 
-finite = st.floats(min_value=-1e150, max_value=1e150, allow_nan=False, allow_infinity=False)
+# The accepted range: 0 or 2^-142 <= |c| <= 2^201 (mwt._core.COORD_MIN, COORD_MAX).
+finite = st.floats(min_value=-(2.0**201), max_value=2.0**201, allow_nan=False).filter(
+    lambda v: v == 0 or abs(v) >= 2.0**-142
+)
 
 
 @settings(max_examples=60, deadline=None)

@@ -10,6 +10,14 @@ if a worker dies (SIGKILL, the OOM killer) it raises ``BrokenProcessPool``
 instead of waiting for ever, as joblib's multiprocessing backend does. The
 runs that the dead worker finished are stored; a rerun does the rest.
 
+The workers die with the launcher: each asks the kernel for SIGKILL when its
+parent dies (``prctl(PR_SET_PDEATHSIG)``, through ctypes: the maintained
+Python bindings need libcap headers or are unmaintained), and checks once
+after that call that the parent is still the one that forked it (the race
+the man page describes). Where prctl is missing, a watchdog thread polls
+``os.getppid()`` instead. A killed launcher therefore leaves no worker
+finishing the study in the background.
+
 Elsewhere (macOS, where fork is unsafe; Windows, where it does not exist)
 or with ``start_method=loky`` it hands the batch to the joblib plugin.
 
@@ -19,10 +27,15 @@ from its overrides, then :func:`hydra.core.utils.run_job`.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import logging
 import multiprocessing
 import os
+import signal
 import sys
+import threading
+import time
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -110,7 +123,9 @@ class LocalLauncher(Launcher):
         _ACTIVE = self
         try:
             fork = multiprocessing.get_context("fork")
-            with ProcessPoolExecutor(workers, mp_context=fork) as pool:
+            with ProcessPoolExecutor(
+                workers, mp_context=fork, initializer=die_with_parent, initargs=(os.getpid(),)
+            ) as pool:
                 futures = [
                     pool.submit(_run_job, initial_job_idx + i, list(overrides))
                     for i, overrides in enumerate(job_overrides)
@@ -132,6 +147,43 @@ def _usable_cores() -> int:
     if hasattr(os, "sched_getaffinity"):
         return len(os.sched_getaffinity(0))
     return os.cpu_count() or 1
+
+
+#: linux/prctl.h
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent: int) -> None:
+    """Make this (forked) process die when ``parent``, the launcher, dies.
+
+    ``PR_SET_PDEATHSIG`` asks the kernel to send SIGKILL when the parent
+    thread exits, SIGKILL of the launcher included. The pool forks its workers
+    from the launching thread (with the fork context it starts them all at
+    once, before its own thread), so that thread lives as long as the
+    launcher. If the parent died between the fork and this call, the signal
+    never comes: the ``getppid`` check covers that. Without prctl (not Linux),
+    a daemon thread polls the parent instead.
+    """
+    if not _set_pdeathsig(signal.SIGKILL):
+        threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+def _set_pdeathsig(sig: int) -> bool:
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        return libc.prctl(PR_SET_PDEATHSIG, int(sig), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch_parent(parent: int, interval: float = 0.5) -> None:
+    while os.getppid() == parent:
+        time.sleep(interval)
+    os._exit(1)
 
 
 def _run_job(idx: int, overrides: list[str]) -> Any:

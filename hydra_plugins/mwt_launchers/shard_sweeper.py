@@ -12,12 +12,15 @@ a bad override early. This one does more and less:
   fails before anything runs, like ``+grid.rho=[0.5,1.5]``, instead of
   running the valid job and failing the other.
 
-Every job still composes and plans its own config where it runs.
+Every job still composes and plans its own config where it runs. And
+``-m runner.shards=0``, which would sweep ``runner.shard`` over an empty range
+and launch nothing, fails as it does without ``-m``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from omegaconf import open_dict
@@ -38,6 +41,18 @@ def distinct_jobs(batch: Sequence[Sequence[str]]) -> list[Sequence[str]]:
 
 
 class ShardSweeper(BasicSweeper):
+    def sweep(self, arguments: list[str]) -> Any:
+        from mwt.runner.app import invalid
+        from mwt.runner.plan import PlanError
+
+        assert self.config is not None
+        shards = self.config.runner.shards
+        if not isinstance(shards, int) or shards < 1:
+            # the shard sweep range(runner.shards) would be empty: no job, exit 0
+            msg = f"runner.shard=0, runner.shards={shards}: need 0 <= shard < shards"
+            raise invalid(PlanError(msg))
+        return super().sweep(arguments)
+
     def validate_batch_is_legal(self, batch: Sequence[Sequence[str]]) -> None:
         from mwt.runner.app import INVALID, invalid
         from mwt.runner.study import check_study

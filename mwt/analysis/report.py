@@ -113,6 +113,11 @@ def write_report(
     from mwt.store import load_runs
 
     df = load_runs(name, base=base)
+    if df.empty:
+        raise ValueError(
+            f"study {name!r} under {base} has no run records yet: nothing to report "
+            f"(run it first: mwt run ... name={name})"
+        )
     if optima is True:
         optima = certified_optima(
             df,

@@ -38,8 +38,10 @@ from mwt import _core
 from mwt.atomic import atomic_write_text
 from mwt.instances.base import Instance
 
-COORD_LIMIT = 1e150
-"""Largest accepted |coordinate| (the core's limit: squared distances stay finite)."""
+COORD_LIMIT = _core.COORD_MAX
+"""Largest accepted |coordinate|, 2^201 (the core's limit, where the exact predicates hold)."""
+COORD_MIN = _core.COORD_MIN
+"""Smallest accepted nonzero |coordinate|, 2^-142 (below it the predicates can underflow)."""
 
 SUFFIXES = {
     ".txt": "text",
@@ -97,7 +99,7 @@ def read_instance(
 ) -> Instance:
     """Read a point set. Raises :class:`InstanceError` naming file and line on bad input.
 
-    Checks: the syntax, every coordinate finite with ``|c| <= 1e150``, no
+    Checks: the syntax, every coordinate finite and 0 or ``2^-142 <= |c| <= 2^201``, no
     duplicate points (unless ``dedupe``), at least 3 points, not all collinear.
     """
     fmt = detect_format(path, format)
@@ -122,7 +124,7 @@ def read_raw(path: str | os.PathLike[str], *, format: str | None = None) -> _Par
     that every coordinate is finite and within bounds (not duplicates)."""
     fmt = detect_format(path, format)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8-sig")  # a BOM is dropped
     except UnicodeDecodeError as exc:
         raise InstanceError(f"not a UTF-8 text file ({exc.reason})", path) from None
     except OSError as exc:
@@ -136,12 +138,14 @@ def read_raw(path: str | os.PathLike[str], *, format: str | None = None) -> _Par
         raise InstanceError(
             f"non-finite coordinate ({pts[i, 0]}, {pts[i, 1]})", path, parsed.where[i]
         )
-    big = (np.abs(pts) > COORD_LIMIT).any(axis=1)
-    if big.any():
-        i = int(np.argmax(big))
+    size = np.abs(pts)
+    out = ((size > COORD_LIMIT) | ((size < COORD_MIN) & (size > 0))).any(axis=1)
+    if out.any():
+        i = int(np.argmax(out))
         raise InstanceError(
-            f"coordinate ({pts[i, 0]}, {pts[i, 1]}) exceeds |c| <= {COORD_LIMIT:g}: squared "
-            "distances would overflow; rescale the input",
+            f"coordinate ({pts[i, 0]}, {pts[i, 1]}) is out of range: each must be 0 "
+            "or 2^-142 <= |c| <= 2^201 (about 1.8e-43 to 3.2e60), where the exact predicates "
+            "hold; rescale the input",
             path,
             parsed.where[i],
         )

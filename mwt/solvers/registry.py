@@ -57,6 +57,7 @@ class SolverSpec:
         pts = as_points(points_or_instance)
         _core.check_points(pts)
         p = self.make_params(**params)
+        seed = check_seed(seed)
         if self.stochastic and seed is None:
             seed = 0
         if not self.stochastic:
@@ -80,6 +81,18 @@ class SolverSpec:
             evaluations=int(out.get("evaluations", 1)),
             info=out.get("info", {}),
         )
+
+
+def check_seed(seed: Any) -> int | None:
+    """``seed`` as an int in [0, 2**64), or None; anything else (1.5, "3", -1) is refused,
+    so the seed a record shows is the seed that ran."""
+    if seed is None:
+        return None
+    if isinstance(seed, np.integer):
+        seed = int(seed)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be an integer in [0, 2**64) or None, got {seed!r}")
+    return seed
 
 
 SOLVERS: dict[str, SolverSpec] = {}

@@ -48,6 +48,31 @@ class StoreError(RuntimeError):
     """A store that cannot be read: a corrupt record, or a missing experiment."""
 
 
+class StudyNameError(StoreError, ValueError):
+    """A study name that is not a plain folder name."""
+
+
+def check_study_name(name: object) -> str:
+    """``name`` if it is a plain folder name (the study's folder under the base).
+
+    Raises:
+        StudyNameError: empty, not a string, a path (``/``), hidden or
+            relative (starting with ``.``, so ``.`` and ``..`` too).
+    """
+    if not isinstance(name, str) or not name.strip():
+        problem = "is empty"
+    elif "/" in name or "\\" in name or "\0" in name:
+        problem = "contains a path separator"
+    elif name.startswith("."):
+        problem = "starts with '.'"
+    else:
+        return name
+    raise StudyNameError(
+        f"name={name!r} {problem}: use a plain folder name such as name=mystudy "
+        "(the study's records go to <base>/<name>/)"
+    )
+
+
 def experiments_base(base: str | os.PathLike[str] | None = None) -> Path:
     """The folder holding all experiments: ``base``, ``$MWT_EXPERIMENTS`` or ``./experiments``."""
     if base is not None:
@@ -118,9 +143,7 @@ class RunStore:
 
     @classmethod
     def for_experiment(cls, name: str, base: str | os.PathLike[str] | None = None) -> RunStore:
-        if not name or "/" in name or name.startswith("."):
-            raise ValueError(f"experiment name {name!r}: use a plain folder name")
-        return cls(experiments_base(base) / name)
+        return cls(experiments_base(base) / check_study_name(name))
 
     # -- paths ------------------------------------------------------------
     def _dir(self, key: str) -> Path:

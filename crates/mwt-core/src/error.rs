@@ -13,13 +13,10 @@ pub enum MwtError {
     DuplicatePoint { i: usize, j: usize, x: f64, y: f64 },
     /// Point `i` has a NaN or infinite coordinate.
     NonFinite { i: usize, x: f64, y: f64 },
-    /// Point `i` is so far from the origin that squared distances could overflow.
-    TooLarge {
-        i: usize,
-        x: f64,
-        y: f64,
-        limit: f64,
-    },
+    /// Point `i` has a coordinate beyond [`crate::points::COORD_MAX`] in absolute value.
+    TooLarge { i: usize, x: f64, y: f64 },
+    /// Point `i` has a nonzero coordinate below [`crate::points::COORD_MIN`] in absolute value.
+    TooSmall { i: usize, x: f64, y: f64 },
     /// Edge `k` references a point index outside 0..n.
     EdgeOutOfRange { k: usize, a: i64, b: i64, n: usize },
     /// An edge joins a point to itself.
@@ -31,6 +28,16 @@ pub enum MwtError {
 }
 
 pub type MwtResult<T> = Result<T, MwtError>;
+
+/// A number for a message: as written for everyday magnitudes, in scientific
+/// notation beyond them (`1e300`, not 301 digits; `1e-170`, not 170 zeros).
+pub fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
 
 impl fmt::Display for MwtError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -44,14 +51,32 @@ impl fmt::Display for MwtError {
             ),
             MwtError::DuplicatePoint { i, j, x, y } => write!(
                 f,
-                "points {i} and {j} are duplicates at ({x}, {y}); remove them or load with dedupe=True"
+                "points {i} and {j} are duplicates at ({}, {}); remove them or load with dedupe=True",
+                num(*x),
+                num(*y)
             ),
             MwtError::NonFinite { i, x, y } => {
-                write!(f, "point {i} has a non-finite coordinate ({x}, {y})")
+                write!(
+                    f,
+                    "point {i} has a non-finite coordinate ({}, {})",
+                    num(*x),
+                    num(*y)
+                )
             }
-            MwtError::TooLarge { i, x, y, limit } => write!(
+            MwtError::TooLarge { i, x, y } => write!(
                 f,
-                "point {i} at ({x}, {y}) exceeds |coordinate| <= {limit:e}; squared distances would overflow (rescale the input)"
+                "point {i} at ({}, {}) is out of range: |coordinate| must be at most 2^201 \
+                 (about 3.2e60), the largest the exact predicates handle; rescale the input",
+                num(*x),
+                num(*y)
+            ),
+            MwtError::TooSmall { i, x, y } => write!(
+                f,
+                "point {i} at ({}, {}) is out of range: a nonzero |coordinate| must be at least \
+                 2^-142 (about 1.8e-43), the smallest the exact predicates handle; round it to 0 \
+                 or rescale the input",
+                num(*x),
+                num(*y)
             ),
             MwtError::EdgeOutOfRange { k, a, b, n } => write!(
                 f,
@@ -67,6 +92,27 @@ impl fmt::Display for MwtError {
 }
 
 impl std::error::Error for MwtError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huge_and_tiny_numbers_are_printed_in_scientific_notation() {
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(-1234.25), "-1234.25");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(1e300), "1e300");
+        assert_eq!(num(-1.5e-170), "-1.5e-170");
+        let e = MwtError::TooLarge {
+            i: 1,
+            x: 1e300,
+            y: 0.0,
+        };
+        let text = e.to_string();
+        assert!(text.contains("(1e300, 0)") && text.len() < 200, "{text}");
+    }
+}
 
 impl MwtError {
     pub fn param(name: &str, message: impl Into<String>) -> Self {
@@ -86,7 +132,7 @@ impl MwtError {
             if t.is_nan() || t <= 0.0 {
                 return Err(MwtError::param(
                     "time_limit",
-                    format!("must be > 0 seconds, got {t}"),
+                    format!("must be > 0 seconds, got {}", num(t)),
                 ));
             }
         }

@@ -86,12 +86,32 @@ impl Edge {
     }
 }
 
-/// Largest accepted |coordinate|: the squared distance of two such points,
-/// (2 * LIMIT)^2 * 2, stays far below f64::MAX (and orient2d's products too).
-pub const COORD_LIMIT: f64 = 1e150;
+/// Largest accepted |coordinate|: 2^201 (about 3.2e60), spade's `MAX_ALLOWED_VALUE`.
+///
+/// Together with [`COORD_MIN`] this is the range in which every predicate is
+/// exact: a coordinate in it is a multiple of 2^-194 (its last bit), so the
+/// products of up to four coordinate differences that `orient2d` (degree 2)
+/// and spade's `incircle` (degree 4) form are multiples of 2^-776 and below
+/// 2^808: neither underflows nor overflows, and Shewchuk's expansions stay
+/// exact. Squared distances (< 2^405) and weight sums are far from overflow.
+pub const COORD_MAX: f64 = spade::MAX_ALLOWED_VALUE;
+
+/// Smallest accepted nonzero |coordinate|: 2^-142 (about 1.8e-43), spade's
+/// `MIN_ALLOWED_VALUE`. Below it the predicates can underflow (a triangle with
+/// legs of 1e-170 has an orientation determinant of 1e-340, below the
+/// smallest f64). Zero is accepted.
+pub const COORD_MIN: f64 = spade::MIN_ALLOWED_VALUE;
+
+/// Is `c` a coordinate of the accepted range (0, or COORD_MIN <= |c| <= COORD_MAX)?
+#[inline]
+pub fn coordinate_in_range(c: f64) -> bool {
+    c == 0.0 || (COORD_MIN..=COORD_MAX).contains(&c.abs())
+}
 
 /// A point set that passed input validation: at least 3 points, all finite
-/// and within [`COORD_LIMIT`], no duplicates, not all collinear.
+/// and in the accepted range (0, or [`COORD_MIN`] <= |c| <= [`COORD_MAX`]),
+/// no duplicates, not all collinear. Every solver and the validator handle
+/// every such set; nothing downstream checks the range again.
 #[derive(Debug, Clone)]
 pub struct PointSet {
     pts: Vec<Point>,
@@ -105,13 +125,11 @@ impl PointSet {
             if !p.x.is_finite() || !p.y.is_finite() {
                 return Err(MwtError::NonFinite { i, x: p.x, y: p.y });
             }
-            if p.x.abs() > COORD_LIMIT || p.y.abs() > COORD_LIMIT {
-                return Err(MwtError::TooLarge {
-                    i,
-                    x: p.x,
-                    y: p.y,
-                    limit: COORD_LIMIT,
-                });
+            if p.x.abs() > COORD_MAX || p.y.abs() > COORD_MAX {
+                return Err(MwtError::TooLarge { i, x: p.x, y: p.y });
+            }
+            if !coordinate_in_range(p.x) || !coordinate_in_range(p.y) {
+                return Err(MwtError::TooSmall { i, x: p.x, y: p.y });
             }
         }
         if n < 3 {
@@ -210,6 +228,29 @@ mod tests {
             PointSet::new(vec![p(0.0, 0.0), p(1e200, 0.0), p(0.0, 1.0)]),
             Err(MwtError::TooLarge { i: 1, .. })
         ));
+        assert!(matches!(
+            PointSet::new(vec![p(0.0, 0.0), p(1e-170, 0.0), p(0.0, 1.0)]),
+            Err(MwtError::TooSmall { i: 1, .. })
+        ));
         assert!(PointSet::new(vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0)]).is_ok());
+    }
+
+    #[test]
+    fn the_accepted_range_is_spades_and_inclusive() {
+        assert_eq!(COORD_MAX, 2f64.powi(201));
+        assert_eq!(COORD_MIN, 2f64.powi(-142));
+        let p = |x, y| Point::new(x, y);
+        let edge = vec![p(0.0, 0.0), p(COORD_MIN, 0.0), p(-COORD_MAX, COORD_MAX)];
+        assert!(PointSet::new(edge).is_ok());
+        let beyond = f64::from_bits(COORD_MAX.to_bits() + 1);
+        assert!(matches!(
+            PointSet::new(vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, -beyond)]),
+            Err(MwtError::TooLarge { i: 2, .. })
+        ));
+        let below = f64::from_bits(COORD_MIN.to_bits() - 1);
+        assert!(matches!(
+            PointSet::new(vec![p(0.0, 0.0), p(1.0, 0.0), p(-below, 1.0)]),
+            Err(MwtError::TooSmall { i: 2, .. })
+        ));
     }
 }

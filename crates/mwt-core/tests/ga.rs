@@ -405,3 +405,30 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn refuses_before_allocating_what_it_cannot_hold() {
+    use mwt_core::ga::{check_memory, memory_estimate, MAX_MEMORY_BYTES};
+    assert!(memory_estimate(1000, 50) < memory_estimate(1001, 50));
+    assert!(memory_estimate(1000, 50) < memory_estimate(1000, 52));
+    assert!(memory_estimate(100_000, 50) > 200 << 30); // the case: ~208 GiB
+    assert!(check_memory(1000, 50).is_ok());
+    let msg = check_memory(100_000, 50).unwrap_err().to_string();
+    assert!(
+        msg.contains("needs about") && msg.contains("limit 4.0 GiB"),
+        "{msg}"
+    );
+    // The suggested n fits and the next one does not.
+    let n: usize = msg
+        .split("at most n = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        memory_estimate(n, 50) <= MAX_MEMORY_BYTES && memory_estimate(n + 1, 50) > MAX_MEMORY_BYTES
+    );
+}

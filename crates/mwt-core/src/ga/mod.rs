@@ -98,6 +98,60 @@ pub struct GaResult {
     pub memory_bytes: usize,
 }
 
+/// Largest working set the GA allocates without complaint: 4 GiB. Fixed
+/// (not the machine's free memory), so that a study fails or runs the same
+/// way everywhere.
+pub const MAX_MEMORY_BYTES: usize = 4 << 30;
+
+/// Bytes the GA will hold for `n` points and `popsize` strings, estimated
+/// before anything is allocated: the per-pair tables ([`PairIndex`], 8 bytes
+/// a pair, and [`Lengths`], 24) and two populations (the strings and their
+/// offspring, popsize rounded up to even), each string a bitset over the
+/// n(n-1)/2 pairs plus a mesh of at most 6n half-edges (8 bytes each) and
+/// n vertex slots (4). Quadratic in n: 10^5 points at popsize 50 need
+/// about 208 GiB; the limit allows n = 13,777 there.
+pub fn memory_estimate(n: usize, popsize: usize) -> usize {
+    let pairs = n.saturating_mul(n.saturating_sub(1)) / 2;
+    let tables = pairs.saturating_mul(8 + 24).saturating_add(n * 8);
+    let string = pairs.div_ceil(64) * 8 + n * (6 * 8 + 4);
+    let slots = popsize.div_ceil(2) * 2;
+    tables.saturating_add(string.saturating_mul(2 * slots))
+}
+
+/// Refuse (before allocating) a problem whose [`memory_estimate`] exceeds
+/// [`MAX_MEMORY_BYTES`], saying how large n may be at this popsize.
+pub fn check_memory(n: usize, popsize: usize) -> MwtResult<()> {
+    let need = memory_estimate(n, popsize);
+    if need <= MAX_MEMORY_BYTES {
+        return Ok(());
+    }
+    let (mut lo, mut hi) = (3, n); // the largest n that fits: memory_estimate is monotone
+    while lo + 1 < hi {
+        let mid = lo + (hi - lo) / 2;
+        if memory_estimate(mid, popsize) <= MAX_MEMORY_BYTES {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Err(crate::MwtError::Invalid(format!(
+        "the GA for n = {n} points and popsize = {popsize} needs about {} of memory \
+         (limit {}): it keeps a table over all n(n-1)/2 point pairs and a bitset over \
+         them per string; use at most n = {lo} points at this popsize, or a smaller popsize",
+        human_bytes(need),
+        human_bytes(MAX_MEMORY_BYTES)
+    )))
+}
+
+fn human_bytes(b: usize) -> String {
+    let gb = b as f64 / f64::from(1u32 << 30);
+    if gb >= 1.0 {
+        format!("{gb:.1} GiB")
+    } else {
+        format!("{:.0} MiB", b as f64 / f64::from(1u32 << 20))
+    }
+}
+
 /// Everything the operators share for one problem.
 pub struct Problem<'a> {
     pub ps: &'a PointSet,
@@ -296,6 +350,7 @@ pub fn run_observed(
     mut observe: impl FnMut(usize, &[Individual], &Problem),
 ) -> MwtResult<GaResult> {
     p.validate()?;
+    check_memory(ps.len(), p.popsize)?;
     let start = Instant::now();
     let mut rng = Pcg64::seed_from_u64(seed);
     let prob = Problem::new(ps, w);

@@ -146,7 +146,10 @@ fn in_unit(name: &str, v: f64) -> MwtResult<()> {
     if (0.0..=1.0).contains(&v) {
         Ok(())
     } else {
-        Err(MwtError::param(name, format!("must be in [0, 1], got {v}")))
+        Err(MwtError::param(
+            name,
+            format!("must be in [0, 1], got {}", crate::error::num(v)),
+        ))
     }
 }
 
@@ -170,7 +173,7 @@ impl GaParams {
             if !(e >= 0.0 && e.is_finite()) {
                 return Err(MwtError::param(
                     "eps",
-                    format!("must be >= 0 and finite, got {e}"),
+                    format!("must be >= 0 and finite, got {}", crate::error::num(e)),
                 ));
             }
         }

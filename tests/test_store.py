@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import mwt
-from mwt.store import RunStore, StoreError, load_runs, run_key
+from mwt.store import CorruptRecord, RunStore, StoreError, load_runs, run_key
 from mwt.store import records as records_mod
 from mwt.store.records import SCHEMA_VERSION, SchemaError, migrate
 
@@ -189,13 +189,21 @@ def test_load_runs_missing_experiment(tmp_path):
         load_runs("nope", base=tmp_path)
 
 
-def test_corrupt_record_is_named(tmp_path):
+def test_a_corrupt_record_is_named_and_skipped_by_load_runs(tmp_path):
     store = RunStore.for_experiment("t", tmp_path)
-    k = run_key(**KEY_ARGS)
-    p = store.write(_record(k))
-    p.write_text('{"schema": 1, "key": ')
-    with pytest.raises(StoreError, match=str(p.name)):
-        load_runs("t", base=tmp_path)
+    good = store.write(_record(run_key(**KEY_ARGS)))
+    bad = [store.write(_record(run_key(**{**KEY_ARGS, "seed": s}))) for s in (10, 11, 12)]
+    bad[0].write_text('{"schema": 1, "key": ')  # truncated
+    bad[1].write_text("")  # empty
+    bad[2].write_text(good.read_text())  # another run's record under this key
+    with pytest.warns(RuntimeWarning) as caught:
+        df = load_runs("t", base=tmp_path)
+    assert df["key"].tolist() == [good.name.removesuffix(".json")]
+    text = "\n".join(str(w.message) for w in caught)
+    for p, why in zip(bad, ["Expecting value", "empty file", "not the file's"], strict=True):
+        assert f"{p}: corrupt record (" in text and why in text
+    with pytest.raises(CorruptRecord, match=r"\.json: corrupt record \("):
+        list(store.records())  # the strict reader still raises, naming the file
 
 
 def test_old_schema_without_migration_says_what_to_do(tmp_path):

@@ -24,7 +24,7 @@ from mwt.runner.config import CONF_DIR, register_configs
 from mwt.runner.instances import InstanceConfigError
 from mwt.runner.plan import PlanError
 from mwt.runner.study import run_study
-from mwt.store.files import StoreError
+from mwt.store.files import DiskFullError, StoreError
 
 register_configs()
 
@@ -49,6 +49,8 @@ def task(cfg: DictConfig) -> dict[str, int]:
     """The Hydra task: one study (or one shard of it) per job."""
     try:
         summary = run_study(cfg)
+    except DiskFullError as e:  # some runs are stored; a rerun resumes
+        raise StudyError(f"mwt run: {e}") from None
     except INVALID as e:
         raise invalid(e) from None
     print(summary.text(), flush=True)

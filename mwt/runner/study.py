@@ -19,7 +19,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from mwt.runner.execute import execute
 from mwt.runner.plan import Plan, PlanError, Run, build_plan
-from mwt.store.files import RunStore, experiments_base
+from mwt.store.configs import save_study_config
+from mwt.store.files import FULL, DiskFullError, RunStore, experiments_base
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +42,7 @@ class Summary:
     failures: list[str] = field(default_factory=list)
     dry_run: bool = False
     stale: str = ""  # the stale-records line, if stored runs of another version were met
+    corrupt: list[str] = field(default_factory=list)  # records quarantined (or, dry run, found)
 
     @property
     def ok(self) -> bool:
@@ -53,7 +55,7 @@ class Summary:
                 f"experiment {self.experiment} (dry run): {self.total} runs{shard}, "
                 f"{self.skipped} already stored, {self.planned - self.skipped} to run; "
                 f"store {self.store}/runs/" + (f"\n{self.stale}" if self.stale else "")
-            )
+            ) + "".join(f"\n  corrupt (would be redone): {c}" for c in self.corrupt)
         taken = f" ({self.taken} of the done runs from other shards)" if self.taken else ""
         lines = [
             f"experiment {self.experiment}: {self.total} runs{shard}: {self.done} done, "
@@ -69,6 +71,12 @@ class Summary:
         ]
         if self.stale:
             lines.append(self.stale)
+        if self.corrupt:
+            lines.append(
+                f"{len(self.corrupt)} corrupt record(s) moved to {self.store}/quarantine/ "
+                "and their runs redone:"
+            )
+            lines += [f"  corrupt: {c}" for c in self.corrupt[:10]]
         lines += [f"  failed: {f}" for f in self.failures[:10]]
         if len(self.failures) > 10:
             lines.append(f"  ... and {len(self.failures) - 10} more failures")
@@ -101,8 +109,36 @@ def check_study(cfg: DictConfig) -> Plan:
     store = RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
     policy = stale_policy(cfg.runner)
     if not cfg.runner.force:
-        stale_runs(plan, store, store.scan()[0], policy)
+        ok, _, _ = sound_records(store, plan, move=False)
+        stale_runs(plan, store, ok, policy)
     return plan
+
+
+def sound_records(store: RunStore, plan: Plan, *, move: bool) -> tuple[set[str], set[str], list]:
+    """The keys of the stored ok and failed records of ``plan`` that can be trusted.
+
+    A record that does not parse, is empty, or whose key is not its file's is
+    treated as missing: with ``move`` it is moved to ``<study>/quarantine/``
+    (with a warning naming it) so that the run is executed again. Returns
+    (ok, failed, descriptions of the corrupt records).
+    """
+    ok, failed = store.scan()
+    planned = {r.key for r in plan.runs}
+    corrupt: list[str] = []
+    for keys, is_failed in ((ok, False), (failed, True)):
+        for key in sorted(keys & planned):
+            reason = store.corrupt(key, failed=is_failed)
+            if reason is None:
+                continue
+            keys.discard(key)
+            where = store.path(key, failed=is_failed)
+            if move:
+                moved = store.quarantine(key, reason, failed=is_failed)
+                if moved is not None:  # (quarantine warned, naming both paths)
+                    corrupt.append(f"{where.name}: {reason} (now {moved})")
+            else:
+                corrupt.append(f"{where}: {reason}")
+    return ok, failed, corrupt
 
 
 #: What to do with stored runs made by another solver version.
@@ -175,17 +211,42 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     policy = stale_policy(rc)
     if rc.dry_run:
         summary.dry_run = True
-        ok, _ = store.scan()
+        ok, _, summary.corrupt = sound_records(store, plan, move=False)
         if not rc.force:
             _, summary.stale = stale_runs(plan, store, ok, policy)
         summary.skipped = sum(r.key in ok for r in mine)
         summary.seconds = time.perf_counter() - t0
         return summary
+    try:
+        _execute_study(cfg, plan, mine, store, summary, policy)
+    except (OSError, DiskFullError) as e:  # a full filesystem: one clear line, no temp file
+        if isinstance(e, DiskFullError):
+            where, err = e.path, e.err
+        elif e.errno in FULL:
+            where, err = Path(e.filename or store.root), e
+        else:
+            raise
+        stored = len(store.scan()[0] & {r.key for r in plan.runs})
+        note = (
+            f"{stored} of the study's {len(plan.runs)} runs are stored; free some space "
+            "and rerun the same command to resume"
+        )
+        raise DiskFullError(where, err, note) from None
+    summary.seconds = time.perf_counter() - t0
+    return summary
+
+
+def _execute_study(
+    cfg: DictConfig, plan: Plan, mine: list[Run], store: RunStore, summary: Summary, policy: str
+) -> None:
+    rc = cfg.runner
     store.runs_dir.mkdir(parents=True, exist_ok=True)
     store.remove_stale_temp()
-    _save_study_config(cfg, store.root)
+    container = OmegaConf.to_container(cfg, resolve=True)
+    assert isinstance(container, dict)
+    save_study_config(store.root, container)
     since = time.time()  # a record newer than this was written by this launch
-    ok, failed = store.scan()
+    ok, failed, summary.corrupt = sound_records(store, plan, move=True)
     rerun: set[str] = set()
     if not rc.force:
         stale, summary.stale = stale_runs(plan, store, ok, policy)
@@ -221,8 +282,6 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
                 bar.update()
     finally:
         bar.close()
-    summary.seconds = time.perf_counter() - t0
-    return summary
 
 
 def _schedule(plan: Plan, shard: int, shards: int, steal: bool) -> Iterator[tuple[Run, bool]]:
@@ -275,14 +334,3 @@ def _execute_and_store(
         msg = f"{run.instance.id} {run.solver} seed={run.seed}: {rec['error']}"
         summary.failures.append(msg)
         log.warning("run %s failed: %s", run.key[:12], msg)
-
-
-def _save_study_config(cfg: DictConfig, root: Path) -> None:
-    """Keep the resolved config next to the records (atomically; last writer wins)."""
-    import os
-    import socket
-
-    text = OmegaConf.to_yaml(cfg, resolve=True)
-    tmp = root / f".study.{socket.gethostname()}.{os.getpid()}.yaml.tmp"
-    tmp.write_text(text)
-    os.replace(tmp, root / "study.yaml")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import os
 from typing import TYPE_CHECKING, Any
 
-from mwt.store.files import RunStore, StoreError, experiments_base
+from mwt.store.configs import study_configs
+from mwt.store.files import CorruptRecord, DiskFullError, RunStore, StoreError, experiments_base
 from mwt.store.records import SCHEMA_VERSION, SchemaError, migrate, run_key
 
 if TYPE_CHECKING:
@@ -28,8 +29,10 @@ def load_runs(
     Columns are the record fields (see ``docs/runner.md``) plus one
     ``param.<name>`` column per solver parameter. ``edges`` holds an
     ``int32[m, 2]`` array and ``trace`` a dict of numpy arrays. Older record
-    schemas are migrated; unreadable records raise :class:`StoreError`
-    naming the file.
+    schemas are migrated; a record of a schema this mwt cannot read raises
+    :class:`StoreError` naming the file. A corrupt record (truncated, empty,
+    not its file's key) is skipped with a warning naming it; a rerun of the
+    study moves it to ``quarantine/`` and redoes the run.
     """
     import pandas as pd
 
@@ -39,7 +42,7 @@ def load_runs(
             f"no experiment {name!r} under {store.root.parent}/ "
             f"(run `mwt run +experiment={name}` first, or pass base=...)"
         )
-    rows = [_row(r) for r in store.records()]
+    rows = [_row(r) for r in store.records(skip_corrupt=True)]
     df = pd.DataFrame(rows)
     if df.empty:
         return df
@@ -61,6 +64,8 @@ def _row(rec: dict[str, Any]) -> dict[str, Any]:
 
 
 __all__ = [
+    "CorruptRecord",
+    "DiskFullError",
     "RunStore",
     "SCHEMA_VERSION",
     "SchemaError",
@@ -69,4 +74,5 @@ __all__ = [
     "load_runs",
     "migrate",
     "run_key",
+    "study_configs",
 ]

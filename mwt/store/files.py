@@ -6,6 +6,9 @@ Layout::
         runs/<key[:2]>/<key>.json          a finished run (status "ok")
         runs/<key[:2]>/<key>.failed.json   a failed run (solver error, invalid result)
         runs/<key[:2]>/<key>.lock          held (flock) while a process executes the run
+        quarantine/<key>[.failed].json     corrupt records moved aside (the runs are redone)
+        configs/<hash>.yaml                the resolved config of every job of the study
+        study.yaml                         the last job's config (older studies have only this)
         hydra/...                          Hydra's logs and resolved configs
 
 Why files and not a database: each record is written to a temporary file in
@@ -50,6 +53,29 @@ _VERSION_RE = re.compile(rb'"solver_version":(?:null|"([^"]*)")')
 
 class StoreError(RuntimeError):
     """A store that cannot be read: a corrupt record, or a missing experiment."""
+
+
+class CorruptRecord(StoreError):
+    """A record file that does not parse, or whose key is not its file's."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        super().__init__(f"{path}: corrupt record ({reason})")
+        self.path = path
+        self.reason = reason
+
+
+class DiskFullError(StoreError):
+    """The filesystem of the store is full (or the user's quota is used up)."""
+
+    def __init__(self, path: Path, err: OSError, note: str = "") -> None:
+        what = (err.strerror or str(err)).lower()
+        super().__init__(f"{what} while writing {path}" + (f": {note}" if note else ""))
+        self.path = path
+        self.err = err
+
+
+#: errno values of a full filesystem or an exhausted quota.
+FULL = (errno.ENOSPC, errno.EDQUOT)
 
 
 class StudyNameError(StoreError, ValueError):
@@ -201,19 +227,79 @@ class RunStore:
         return self.path(key).exists()
 
     def read(self, path: Path) -> dict[str, Any]:
+        """The record in ``path``, migrated to the current schema.
+
+        Raises:
+            CorruptRecord: empty, unreadable, not JSON, not an object, or its
+                ``key`` is not the file's.
+            StoreError: a schema this mwt cannot read (newer, or no migration).
+        """
         try:
-            with open(path, encoding="utf-8") as fh:
-                rec = loads(fh.read())
-        except (OSError, ValueError) as e:
-            raise StoreError(
-                f"{path}: unreadable record ({e}); delete the file and rerun the study"
-            ) from None
-        if not isinstance(rec, dict):
-            raise StoreError(f"{path}: not a JSON object; delete the file and rerun the study")
+            raw = path.read_bytes()
+        except OSError as e:
+            raise CorruptRecord(path, f"unreadable: {e.strerror or e}") from None
+        if not raw.strip():
+            raise CorruptRecord(path, "empty file")
+        try:
+            rec = loads(raw.decode("utf-8"))
+        except ValueError as e:  # JSON, UTF-8 or array decoding
+            raise CorruptRecord(path, str(e)) from None
+        _check_identity(path, rec)
         try:
             return migrate(rec, where=str(path))
         except SchemaError as e:
             raise StoreError(str(e)) from None
+
+    def corrupt(self, key: str, *, failed: bool = False) -> str | None:
+        """Why the stored record ``key`` cannot be trusted, or None if it is sound (or gone).
+
+        Parses the whole file (a truncated record can have an intact head), but
+        not its arrays: what resume needs is to know the run finished and is
+        this key's. About 0.1 ms for an ACO-sized record.
+        """
+        path = self.path(key, failed=failed)
+        try:
+            text = path.read_bytes()
+        except FileNotFoundError:
+            return None
+        except OSError as e:
+            return f"unreadable: {e.strerror or e}"
+        if not text.strip():
+            return "empty file"
+        try:
+            rec = json.loads(text)
+            _check_identity(path, rec)
+        except CorruptRecord as e:
+            return e.reason
+        except ValueError as e:
+            return str(e)
+        return None
+
+    def quarantine(self, key: str, reason: str, *, failed: bool = False) -> Path | None:
+        """Move the record ``key`` to ``<study>/quarantine/`` and warn, naming it.
+
+        Returns the new path, or None if the file was gone (another process
+        of the launch moved it first). The run is then missing from the store,
+        so a resume executes it again.
+        """
+        src = self.path(key, failed=failed)
+        qdir = self.root / "quarantine"
+        qdir.mkdir(parents=True, exist_ok=True)
+        dst = qdir / src.name
+        i = 1
+        while dst.exists():  # keep every quarantined version
+            dst = qdir / f"{src.name}.{i}"
+            i += 1
+        try:
+            os.replace(src, dst)
+        except FileNotFoundError:
+            return None
+        warnings.warn(
+            f"{src}: corrupt record ({reason}); moved to {dst}, the run will be redone",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+        return dst
 
     def record_paths(self) -> list[Path]:
         """Every record file (ok, and failed ones that have no ok record), sorted."""
@@ -221,9 +307,21 @@ class RunStore:
         paths = [self.path(k) for k in ok] + [self.path(k, failed=True) for k in failed]
         return sorted(paths)
 
-    def records(self) -> Iterator[dict[str, Any]]:
+    def records(self, *, skip_corrupt: bool = False) -> Iterator[dict[str, Any]]:
+        """Every record; with ``skip_corrupt`` a corrupt one is warned about (naming
+        it) and skipped instead of raising :class:`CorruptRecord`."""
         for p in self.record_paths():
-            yield self.read(p)
+            try:
+                yield self.read(p)
+            except CorruptRecord as e:
+                if not skip_corrupt:
+                    raise
+                warnings.warn(
+                    f"{e}; skipped (a rerun of the study moves it to quarantine/ and redoes "
+                    "the run)",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
 
     # -- writes -----------------------------------------------------------
     def write(self, record: dict[str, Any], *, fsync: bool = False) -> Path:
@@ -234,15 +332,24 @@ class RunStore:
         key = record["key"]
         failed = record["status"] != "ok"
         final = self.path(key, failed=failed)
-        self._mkdir(final.parent)
         text = dumps(record)
         tmp = final.parent / f".{key}.{socket.gethostname()}.{os.getpid()}{TMP_SUFFIX}"
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            if fsync:
-                fh.flush()
-                os.fsync(fh.fileno())
-        os.replace(tmp, final)
+        try:
+            self._mkdir(final.parent)
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.write(text)
+                if fsync:
+                    fh.flush()
+                    os.fsync(fh.fileno())
+            os.replace(tmp, final)
+            if fsync:  # the rename itself: the folder's entry
+                fsync_dir(final.parent)
+        except BaseException as e:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+            if isinstance(e, OSError) and e.errno in FULL:
+                raise DiskFullError(final, e) from None
+            raise
         if not failed:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(self.path(key, failed=True))
@@ -307,6 +414,28 @@ class RunStore:
                     os.unlink(entry.path)
                     removed += 1
         return removed
+
+
+def fsync_dir(path: Path) -> None:
+    """fsync a folder, so that a rename into it survives a power cut."""
+    fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _check_identity(path: Path, rec: Any) -> None:
+    """A record must be an object whose key (and status) its file name states."""
+    if not isinstance(rec, dict):
+        raise CorruptRecord(path, f"not a JSON object but {type(rec).__name__}")
+    name = path.name
+    failed = name.endswith(FAILED_SUFFIX)
+    key = name[: -len(FAILED_SUFFIX if failed else OK_SUFFIX)]
+    if rec.get("key") != key:
+        raise CorruptRecord(path, f"its key is {rec.get('key')!r}, not the file's")
+    if not failed and rec.get("status") != "ok":
+        raise CorruptRecord(path, f"status {rec.get('status')!r} in an ok record's file")
 
 
 _WARNED: set[str] = set()

@@ -76,13 +76,22 @@ VOLATILE_FIELDS = (
 VOLATILE_TRACE = ("seconds",)
 
 
+def _volatile_info(name: str) -> bool:
+    """Info entries that are timings: ``seconds`` and ``seconds_*`` (the exact solver's phases)."""
+    return name == "seconds" or name.startswith("seconds_")
+
+
 def stable_view(rec: dict[str, Any]) -> dict[str, Any]:
     """``rec`` without what varies between two executions of the same run
-    (:data:`VOLATILE_FIELDS`, the experiment name, the trace's seconds)."""
+    (:data:`VOLATILE_FIELDS`, the experiment name, the trace's seconds, the
+    info's timings)."""
     out = {k: v for k, v in rec.items() if k not in VOLATILE_FIELDS and k != "experiment"}
     trace = out.get("trace")
     if isinstance(trace, dict):
         out["trace"] = {k: v for k, v in trace.items() if k not in VOLATILE_TRACE}
+    info = out.get("info")
+    if isinstance(info, dict):
+        out["info"] = {k: v for k, v in info.items() if not _volatile_info(k)}
     return out
 
 

@@ -13,9 +13,9 @@ pub enum MwtError {
     DuplicatePoint { i: usize, j: usize, x: f64, y: f64 },
     /// Point `i` has a NaN or infinite coordinate.
     NonFinite { i: usize, x: f64, y: f64 },
-    /// Point `i` has a coordinate beyond [`crate::points::COORD_MAX`] in absolute value.
+    /// Point `i` has a coordinate beyond [`crate::geometry::points::COORD_MAX`] in absolute value.
     TooLarge { i: usize, x: f64, y: f64 },
-    /// Point `i` has a nonzero coordinate below [`crate::points::COORD_MIN`] in absolute value.
+    /// Point `i` has a nonzero coordinate below [`crate::geometry::points::COORD_MIN`] in absolute value.
     TooSmall { i: usize, x: f64, y: f64 },
     /// Edge `k` references a point index outside 0..n.
     EdgeOutOfRange { k: usize, a: i64, b: i64, n: usize },

@@ -59,8 +59,8 @@ fn delaunay<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("COORD_MAX", mwt_core::points::COORD_MAX)?;
-    m.add("COORD_MIN", mwt_core::points::COORD_MIN)?;
+    m.add("COORD_MAX", mwt_core::geometry::points::COORD_MAX)?;
+    m.add("COORD_MIN", mwt_core::geometry::points::COORD_MIN)?;
     m.add_function(wrap_pyfunction!(check_points, m)?)?;
     m.add_function(wrap_pyfunction!(convex_hull, m)?)?;
     m.add_function(wrap_pyfunction!(total_weight, m)?)?;

@@ -213,7 +213,9 @@ def test_bulk_parser_rounds_exactly_like_python_float(tmp_path):
     # Long, subnormal and halfway-looking decimals: numpy's bulk parser must
     # give the same bits as float(), which the line-by-line parser uses.
     rng = np.random.default_rng(0)
-    tokens = ["0.1", "1e-320", "2.2250738585072011e-308", "123456789012345678901234567890", "-0.0"]
+    # (within the accepted range 2^-142 <= |c| <= 2^201: subnormals are refused now)
+    tokens = ["0.1", "1.793662034335766e-43", "1.79366203433576600000000000001e-43"]
+    tokens += ["3.2138760885179806e60", "123456789012345678901234567890", "-0.0"]
     tokens += [f"{v:.25g}" for v in rng.uniform(-1e6, 1e6, 400)]
     tokens += [repr(float(v)) for v in rng.normal(0, 1e-3, 400)]
     tokens += ["3"] * ((-len(tokens)) % 2)

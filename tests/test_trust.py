@@ -69,6 +69,7 @@ def test_the_real_command_resumes_over_corrupt_records_and_report_skips_them(
         args = ["report", "q", "--base", str(tmp_path), "--out", str(tmp_path / "r")]
         assert mwt_cli.main([*args, "--no-optima"]) == 0, capsys.readouterr().err
     assert len(df) == 2
+    assert "\nCode: solver versions: " in (tmp_path / "r" / "q" / "README.md").read_text()
     shown = "\n".join(str(w.message) for w in caught)
     assert all(shown.count(str(p)) == 2 for p in bad)  # load_runs, then mwt report
     out = cli(tmp_path, STUDY)
@@ -170,3 +171,23 @@ def test_fsync_writes_the_same_record(tmp_path):
     synced = run_study(compose_study(tmp_path, [*STUDY, "name=b", "runner.fsync=true"]))
     assert plain.done == synced.done == 5
     assert stable_records(tmp_path, "a") == stable_records(tmp_path, "b")
+
+
+# --- the report says which code its runs come from -------------------------------
+
+
+def test_the_report_names_the_solver_versions_and_commits_of_its_runs(tmp_path):
+    import re
+
+    from mwt.analysis.report import code_versions
+    from mwt.solvers import get_solver
+
+    run_study(compose_study(tmp_path, STUDY))
+    df = mwt.load_runs("q", base=tmp_path)
+    line = re.fullmatch(r"Code: solver versions: (.*); git commits: (.*)\.\n", code_versions(df))
+    assert line, code_versions(df)
+    current = get_solver("delaunay").fingerprint
+    assert line.group(1) == f"{current} (5)"
+    assert re.fullmatch(r"([0-9a-f]{12}|unknown)(\+dirty)? \(5\)", line.group(2))
+    df.loc[0, "solver_version"] = "delaunay/0"  # a run of another version
+    assert f"delaunay/0 (1), {current} (4)" in code_versions(df)

@@ -74,6 +74,24 @@ def certified_optima(
     return out
 
 
+def code_versions(df: pd.DataFrame) -> str:
+    """One line naming the code its runs come from: each solver version (with its
+    run count) and each git commit (short, ``+dirty`` if the tree had changes)."""
+
+    def counts(col: pd.Series) -> str:
+        return ", ".join(f"{v} ({n})" for v, n in sorted(col.value_counts().items()))
+
+    parts = []
+    if "solver_version" in df:
+        parts.append(f"solver versions: {counts(df['solver_version'].fillna('unversioned'))}")
+    if "git_commit" in df:
+        commits = df["git_commit"].fillna("unknown").astype(str).str[:12]
+        if "git_dirty" in df:
+            commits = commits + df["git_dirty"].map(lambda d: "+dirty" if d is True else "")
+        parts.append(f"git commits: {counts(commits)}")
+    return ("Code: " + "; ".join(parts) + ".\n") if parts else ""
+
+
 _WEIGHT_COLS = {"average", "median", "best", "worst", "std", "optimum"}
 
 
@@ -148,6 +166,7 @@ def write_report(
         f"# Report: {name}\n",
         f"{len(df)} runs ({failed} failed), solvers: {', '.join(sorted(df['solver'].unique()))}, "
         f"weights: {', '.join(sorted(df['weight'].unique()))}.\n",
+        code_versions(df),
         "Gaps are to the certified optimum (`mwt.solve(..., 'exact')`), in percent.\n"
         if "optimum" in table
         else "",

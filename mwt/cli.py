@@ -26,6 +26,7 @@ import importlib
 import json
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -59,6 +60,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _forward(args_list[0], args_list[1:])
     parser = _parser()
     args = parser.parse_args(args_list)
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        return _run(args)
+
+
+def _show_warning(message: Warning | str, *args: Any, **kwargs: Any) -> None:
+    """A warning as one line (``mwt: warning: <path>: corrupt record ...``), no source line."""
+    print(f"mwt: warning: {message}", file=sys.stderr)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         code = int(args.func(args))
         sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
@@ -69,6 +81,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(str(exc), exc.code)
     except (ValueError, StoreError) as exc:  # InstanceError, parameters, solvers, studies
         return _fail(str(exc), EXIT_BAD_INPUT)
+    except IsADirectoryError as exc:  # an output path naming a folder: the user's path
+        return _fail(f"{exc.filename}: is a folder; give a file name", EXIT_BAD_INPUT)
     except OSError as exc:
         where = f"{exc.filename}: " if exc.filename else ""
         return _fail(f"{where}{exc.strerror or exc}", EXIT_FAILURE)

@@ -49,6 +49,12 @@ def test_a_numpy_integer_seed_is_the_int_it_holds():
     assert r.seed == 3 and type(r.seed) is int
 
 
+def test_a_huge_seed_is_quoted_in_scientific_notation():
+    pts = np.random.default_rng(0).random((8, 2))
+    with pytest.raises(ValueError, match=r"got 1\.000e\+300$"):
+        mwt.solve(pts, "aco", seed=10**300, cycles=1, ants=1)
+
+
 def test_a_huge_coordinate_is_quoted_in_scientific_notation():
     pts = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1e300]])
     with pytest.raises(ValueError, match=r"point 2 at \(0, 1e300\)") as e:
@@ -85,6 +91,24 @@ def test_json_output_at_an_existing_folder_names_it_and_exits_2(tmp_path):
     assert ".tmp" not in r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "sq.txt"]
     assert list((tmp_path / "out").iterdir()) == []
+
+
+def test_generate_into_an_existing_folder_names_it_and_exits_2(tmp_path):
+    (tmp_path / "out.txt").mkdir()
+    r = run(
+        "instances",
+        "generate",
+        "uniform",
+        "--n",
+        "5",
+        "--seed",
+        "1",
+        "--out",
+        "out.txt",
+        cwd=tmp_path,
+    )
+    assert r.returncode == 2 and r.stderr == "mwt: error: out.txt: is a folder; give a file name\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["out.txt"]
 
 
 def test_instances_list_into_a_closed_pipe_exits_quietly():

@@ -66,12 +66,14 @@ def test_the_real_command_resumes_over_corrupt_records_and_report_skips_them(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         df = mwt.load_runs("q", base=tmp_path)
-        args = ["report", "q", "--base", str(tmp_path), "--out", str(tmp_path / "r")]
-        assert mwt_cli.main([*args, "--no-optima"]) == 0, capsys.readouterr().err
     assert len(df) == 2
-    assert "\nCode: solver versions: " in (tmp_path / "r" / "q" / "README.md").read_text()
     shown = "\n".join(str(w.message) for w in caught)
-    assert all(shown.count(str(p)) == 2 for p in bad)  # load_runs, then mwt report
+    assert all(f"{p}: corrupt record (" in shown for p in bad)
+    args = ["report", "q", "--base", str(tmp_path), "--out", str(tmp_path / "r"), "--no-optima"]
+    assert mwt_cli.main(args) == 0
+    err = capsys.readouterr().err
+    assert all(f"mwt: warning: {p}: corrupt record (" in err for p in bad), err
+    assert "\nCode: solver versions: " in (tmp_path / "r" / "q" / "README.md").read_text()
     out = cli(tmp_path, STUDY)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "3 done, 2 skipped" in out.stdout and "3 corrupt record(s)" in out.stdout

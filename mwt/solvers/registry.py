@@ -12,6 +12,7 @@ import numpy as np
 
 from mwt import _core
 from mwt.arrays import as_points
+from mwt.messages import shown
 from mwt.result import Result
 from mwt.validation import validate
 
@@ -105,7 +106,7 @@ def check_seed(seed: Any) -> int | None:
     if isinstance(seed, np.integer):
         seed = int(seed)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
-        raise ValueError(f"seed must be an integer in [0, 2**64) or None, got {seed!r}")
+        raise ValueError(f"seed must be an integer in [0, 2**64) or None, got {shown(seed)}")
     return seed
 
 

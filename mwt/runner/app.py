@@ -15,6 +15,8 @@ failed or the config is invalid (then nothing runs).
 from __future__ import annotations
 
 import sys
+import warnings
+from typing import Any
 
 import hydra
 from hydra.errors import CompactHydraException
@@ -62,6 +64,10 @@ def task(cfg: DictConfig) -> dict[str, int]:
 hydra_entry = hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")(task)
 
 
+def _show_warning(message: Warning | str, *args: Any, **kwargs: Any) -> None:
+    print(f"mwt run: warning: {message}", file=sys.stderr, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the app with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
     args = list(sys.argv[1:] if argv is None else argv)
@@ -72,7 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     saved = sys.argv
     sys.argv = ["mwt run", *args]
     try:
-        hydra_entry()
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning  # one line each (corrupt records)
+            hydra_entry()
     except SystemExit as e:
         if e.code is None:
             return 0

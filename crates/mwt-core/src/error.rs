@@ -93,27 +93,6 @@ impl fmt::Display for MwtError {
 
 impl std::error::Error for MwtError {}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn huge_and_tiny_numbers_are_printed_in_scientific_notation() {
-        assert_eq!(num(0.5), "0.5");
-        assert_eq!(num(-1234.25), "-1234.25");
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(1e300), "1e300");
-        assert_eq!(num(-1.5e-170), "-1.5e-170");
-        let e = MwtError::TooLarge {
-            i: 1,
-            x: 1e300,
-            y: 0.0,
-        };
-        let text = e.to_string();
-        assert!(text.contains("(1e300, 0)") && text.len() < 200, "{text}");
-    }
-}
-
 impl MwtError {
     pub fn param(name: &str, message: impl Into<String>) -> Self {
         MwtError::Parameter {
@@ -143,5 +122,26 @@ impl MwtError {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huge_and_tiny_numbers_are_printed_in_scientific_notation() {
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(-1234.25), "-1234.25");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(1e300), "1e300");
+        assert_eq!(num(-1.5e-170), "-1.5e-170");
+        let e = MwtError::TooLarge {
+            i: 1,
+            x: 1e300,
+            y: 0.0,
+        };
+        let text = e.to_string();
+        assert!(text.contains("(1e300, 0)") && text.len() < 200, "{text}");
     }
 }

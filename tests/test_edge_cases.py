@@ -130,12 +130,13 @@ def test_instances_list_into_a_closed_pipe_exits_quietly():
     assert r.returncode == mwt_cli.EXIT_BROKEN_PIPE
 
 
-def test_report_of_a_study_with_no_records_says_so(tmp_path):
+def test_report_of_a_study_with_no_records_says_so(tmp_path, capsys):
     (tmp_path / "empty" / "runs").mkdir(parents=True)
-    r = run("report", "empty", "--base", str(tmp_path), "--out", str(tmp_path / "r"), cwd=ROOT)
-    assert r.returncode == 2, r.stderr
-    assert "study 'empty'" in r.stderr and "has no run records" in r.stderr
-    assert "internal error" not in r.stderr and "KeyError" not in r.stderr
+    code = mwt_cli.main(["report", "empty", "--base", str(tmp_path), "--out", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "study 'empty'" in err and "has no run records" in err
+    assert "internal error" not in err and "KeyError" not in err
 
 
 # --- mwt run --------------------------------------------------------------------------

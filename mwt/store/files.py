@@ -255,7 +255,7 @@ class RunStore:
 
         Parses the whole file (a truncated record can have an intact head), but
         not its arrays: what resume needs is to know the run finished and is
-        this key's. About 0.1 ms for an ACO-sized record.
+        this key's. About 0.3 ms for an ACO-sized record (benches/bench_store.py).
         """
         path = self.path(key, failed=failed)
         try:

@@ -73,7 +73,7 @@ def test_the_real_command_resumes_over_corrupt_records_and_report_skips_them(
     assert mwt_cli.main(args) == 0
     err = capsys.readouterr().err
     assert all(f"mwt: warning: {p}: corrupt record (" in err for p in bad), err
-    assert "Provenance" in (tmp_path / "r" / "q" / "README.md").read_text()
+    assert "Provenance" in (tmp_path / "r" / "q" / "index.md").read_text()
     out = cli(tmp_path, STUDY)
     assert out.returncode == 0, out.stdout + out.stderr
     assert "3 done, 2 skipped" in out.stdout and "3 corrupt record(s)" in out.stdout

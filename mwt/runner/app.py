@@ -15,6 +15,8 @@ failed or the config is invalid (then nothing runs).
 from __future__ import annotations
 
 import sys
+import warnings
+from typing import Any
 
 import hydra
 from hydra.errors import CompactHydraException
@@ -24,7 +26,7 @@ from mwt.runner.config import CONF_DIR, register_configs
 from mwt.runner.instances import InstanceConfigError
 from mwt.runner.plan import PlanError
 from mwt.runner.study import run_study
-from mwt.store.files import StoreError
+from mwt.store.files import DiskFullError, StoreError
 
 register_configs()
 
@@ -49,6 +51,8 @@ def task(cfg: DictConfig) -> dict[str, int]:
     """The Hydra task: one study (or one shard of it) per job."""
     try:
         summary = run_study(cfg)
+    except DiskFullError as e:  # some runs are stored; a rerun resumes
+        raise StudyError(f"mwt run: {e}") from None
     except INVALID as e:
         raise invalid(e) from None
     print(summary.text(), flush=True)
@@ -58,6 +62,10 @@ def task(cfg: DictConfig) -> dict[str, int]:
 
 
 hydra_entry = hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")(task)
+
+
+def _show_warning(message: Warning | str, *args: Any, **kwargs: Any) -> None:
+    print(f"mwt run: warning: {message}", file=sys.stderr, flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,7 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     saved = sys.argv
     sys.argv = ["mwt run", *args]
     try:
-        hydra_entry()
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning  # one line each (corrupt records)
+            hydra_entry()
     except SystemExit as e:
         if e.code is None:
             return 0

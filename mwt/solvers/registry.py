@@ -12,6 +12,7 @@ import numpy as np
 
 from mwt import _core
 from mwt.arrays import as_points
+from mwt.messages import shown
 from mwt.result import Result
 from mwt.solvers import protocol
 from mwt.solvers.params import ParamSpec, RustStruct, params_class
@@ -119,18 +120,11 @@ class SolverSpec:
         pts = as_points(points_or_instance)
         _core.check_points(pts)
         p = self.make_params(weight=weight, where=f"{self.name}: ", **params)
+        seed = check_seed(seed)
         if not self.stochastic:
             seed = None
         elif seed is None:
             seed = 0
-        elif (
-            isinstance(seed, bool)
-            or not isinstance(seed, int | np.integer)
-            or not (0 <= seed < 2**64)
-        ):
-            raise ValueError(f"{self.name}: seed = {seed!r}: allowed int in [0, 2**64)")
-        else:
-            seed = int(seed)
         t0 = time.perf_counter()
         out = self.core(pts, weight, seed, p, progress)
         seconds = time.perf_counter() - t0
@@ -153,6 +147,18 @@ class SolverSpec:
         if out.get("interrupted"):
             raise protocol.SolverInterrupted(result)
         return result
+
+
+def check_seed(seed: Any) -> int | None:
+    """``seed`` as an int in [0, 2**64), or None; anything else (1.5, "3", -1) is refused,
+    so the seed a record shows is the seed that ran."""
+    if seed is None:
+        return None
+    if isinstance(seed, np.integer):
+        seed = int(seed)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be an integer in [0, 2**64) or None, got {shown(seed)}")
+    return seed
 
 
 SOLVERS: dict[str, SolverSpec] = {}

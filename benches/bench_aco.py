@@ -50,7 +50,7 @@ def run(quick: bool) -> tuple[str, list[dict]]:
     run_cpu: dict[int, float] = {}
     for n in (40, 80, 120, 160, 200):
         pts = _points(n, n)
-        inst, build_cpu, _ = _timed(lambda pts=pts: _core.AcoInstance(pts, "all"))
+        inst, build_cpu, _ = _timed(lambda pts=pts: _core.AcoInstance(pts, "all", "rng"))
         _, ant_cpu, ant_wall = _timed(lambda inst=inst: inst.construct_ants(reps, 1, 0))
         # Full paper run at the paper's best setting, and beta = 1 (the other
         # half of its 12 settings) for the campaign projection.
@@ -114,7 +114,9 @@ def run(quick: bool) -> tuple[str, list[dict]]:
     for n in (1000,) if quick else (1000, 10_000):
         pts = _points(n, n)
         for cand in ("local", "diamond"):
-            inst, build_cpu, _ = _timed(lambda pts=pts, cand=cand: _core.AcoInstance(pts, cand))
+            inst, build_cpu, _ = _timed(
+                lambda pts=pts, cand=cand: _core.AcoInstance(pts, cand, "rng")
+            )
             k = 20 if n <= 1000 else 3
             _, ant_cpu, ant_wall = _timed(lambda inst=inst, k=k: inst.construct_ants(k, 1, 0))
             rows.append(

@@ -39,8 +39,8 @@ class AcoInstance:
     def __init__(
         self,
         points: npt.NDArray[np.float64],
-        candidates: str = "all",
-        start: str = "rng",
+        candidates: str,
+        start: str,
         weight: str | None = None,
     ) -> None: ...
     @property
@@ -53,7 +53,7 @@ class AcoInstance:
     def start_edges(self) -> npt.NDArray[np.int32]: ...
     @property
     def nbytes(self) -> int: ...
-    def construct_ants(self, reps: int, criterion: int = 1, seed: int = 0) -> None: ...
+    def construct_ants(self, reps: int, criterion: int, seed: int) -> None: ...
     def run(
         self,
         weight: str,

@@ -223,7 +223,7 @@ def test_bad_points_rejected() -> None:
     with pytest.raises(ValueError, match="duplicate"):
         mwt.solve(np.array([[0, 0], [1, 0], [0, 1], [1, 0]], float), "aco", seed=0)
     with pytest.raises(ValueError, match="crossing table"):
-        _core.AcoInstance(uniform(400, 0), "all")
+        _core.AcoInstance(uniform(400, 0), "all", "rng")
 
 
 def _ld40() -> list:

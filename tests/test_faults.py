@@ -220,7 +220,7 @@ def test_a_bad_value_in_a_multirun_sweep_fails_before_any_job_runs(tmp_path, lau
     extra = ["hydra/launcher=local"] if launcher == "local" else []
     out = cli(tmp_path, [*sweep, "-m", "solver.rho=0.5,1.5", "runner.shards=2", *extra])
     assert out.returncode == 1, out.stdout + out.stderr
-    assert "rho must be in (0, 1], got 1.5" in out.stdout + out.stderr
+    assert "solver.rho = 1.5: allowed float in (0, 1]" in out.stdout + out.stderr
     assert "nothing was run" in out.stdout + out.stderr
     assert record_files(tmp_path, "sweep") == []
     assert not (tmp_path / "sweep" / "hydra" / "multirun" / "0").exists()  # no job started

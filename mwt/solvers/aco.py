@@ -137,10 +137,16 @@ _CACHE_SIZE = 8
 
 
 def aco_instance(
-    points: np.ndarray, candidates: str = "all", start: str = "rng", weight: str = "euclidean"
+    points: np.ndarray,
+    candidates: str | None = None,
+    start: str | None = None,
+    weight: str = "euclidean",
 ) -> _core.AcoInstance:
     """The (cached) precomputation of ``points`` for the candidate set and the
-    start edges (the LMT-skeleton start depends on the weight, the others not)."""
+    start edges (None: the declared defaults; the LMT-skeleton start depends
+    on the weight, the others not)."""
+    candidates = candidates or SPEC.param_spec("candidates").default
+    start = start or SPEC.param_spec("start").default
     pts = np.ascontiguousarray(points, dtype=np.float64)
     digest = hashlib.sha256(pts.tobytes()).hexdigest() + f":{pts.shape[0]}"
     key = (digest, candidates, start, weight if start == "skeleton" else "")

@@ -68,18 +68,6 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// An iteration budget alone, reporting every 10 iterations.
-    pub fn iterations(iterations: usize) -> Self {
-        Budget {
-            iterations,
-            evaluations: None,
-            time_limit: None,
-            target_weight: None,
-            stagnation: None,
-            progress_every: 10,
-        }
-    }
-
     pub fn debug_check(&self) {
         debug_assert!(self.iterations >= 1, "iterations must be >= 1");
         debug_assert!(self.progress_every >= 1, "progress_every must be >= 1");
@@ -331,6 +319,20 @@ impl<'a> Monitor<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl Budget {
+        /// An iteration budget alone, reporting every 10 iterations.
+        fn iterations(iterations: usize) -> Self {
+            Budget {
+                iterations,
+                evaluations: None,
+                time_limit: None,
+                target_weight: None,
+                stagnation: None,
+                progress_every: 10,
+            }
+        }
+    }
 
     /// Drive a monitor with the given best weight per iteration.
     fn drive(

@@ -50,7 +50,7 @@ impl PyAcoInstance {
     /// The precomputation for the candidate set and the start edges (`start
     /// = "skeleton"` is the LMT-skeleton under `weight`, which it needs).
     #[new]
-    #[pyo3(signature = (points, candidates = "all", start = "rng", weight = None))]
+    #[pyo3(signature = (points, candidates, start, weight = None))]
     fn new(
         py: Python<'_>,
         points: PyReadonlyArray2<'_, f64>,
@@ -101,7 +101,7 @@ impl PyAcoInstance {
     }
 
     /// Build `reps` ants with uniform trails (benchmark of BuildSolution_k).
-    #[pyo3(signature = (reps, criterion = 1, seed = 0))]
+    #[pyo3(signature = (reps, criterion, seed))]
     fn construct_ants(
         &self,
         py: Python<'_>,

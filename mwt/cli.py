@@ -10,6 +10,8 @@
     mwt draw FILE [--solver NAME | --edges EDGES] [--highlight EDGES] --out PNG
     mwt validate FILE --edges EDGES
     mwt run ...    (the experiment runner, mwt.runner.app)
+    mwt tune +tune=NAME ...   (Optuna tuning studies, mwt.tuning.app)
+    mwt validate-tuning +tune=NAME ...   (tuned vs papers vs defaults on held-out instances)
     mwt report NAME [--base DIR] [--out DIR]   (tables and figures of a study)
 
 FILE is a point file (text, CSV, TSPLIB ``.tsp``, JSON) or the id of a
@@ -38,6 +40,8 @@ EXIT_BAD_INPUT = 2
 
 FORWARDED = {
     "run": ("mwt.runner.app", "the experiment runner"),
+    "tune": ("mwt.tuning.app", "the Optuna tuner"),
+    "validate-tuning": ("mwt.tuning.validate_app", "the held-out validation of a tuning study"),
 }
 
 

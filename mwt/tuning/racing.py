@@ -1,0 +1,166 @@
+"""The objective of a trial: race its runs, one instance x seed pair at a time.
+
+A trial's setting is run on the training pairs in one fixed order shared by
+all trials (:meth:`TuneSetup.runs`); after each run the trial reports to
+the pruner and may be stopped. Its value is the mean relative gap, in
+percent, ``100 (w - ref) / ref`` over the pairs, where ``ref`` is the
+instance's certified optimum (or its Delaunay weight).
+
+Every run is a record of the runs store (``<base>/<name>/runs/``), keyed as
+``mwt run`` keys it: a run that is already stored (an earlier trial with the
+same setting, a retried trial, a resumed study) is read back, never rerun,
+and the records of a pruned trial's finished runs stay. ``mwt report
+<name>`` reads them like any study.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import statistics
+import time
+from collections.abc import Callable
+from typing import Any
+
+import optuna
+
+from mwt.instances.base import Instance
+from mwt.runner.execute import execute
+from mwt.runner.plan import PlanError, Run
+from mwt.store.files import RunStore
+from mwt.tuning.samplers import reports_each_run
+from mwt.tuning.setup import TuneConfigError, TuneSetup
+
+#: The part name of the tuning runs' records (their key does not depend on it).
+PART = "tune"
+
+
+class TrialError(RuntimeError):
+    """A trial that cannot be evaluated: its setting is invalid, or a run failed."""
+
+
+def cache_path(setup: TuneSetup, inst: Instance) -> os.PathLike[str] | None:
+    """Where an instance's optimum is cached: the shared ``instances/optima.csv``
+    for committed instances, else the study's own ``optima.csv`` (where
+    ``mwt report`` looks too)."""
+    if inst.metadata.get("manifest_sha256") == inst.sha256:
+        return None
+    return setup.folder / "optima.csv"
+
+
+def references(
+    setup: TuneSetup, announce: Callable[[str], None] | None = None
+) -> dict[str, float]:
+    """The reference weight of every training instance, by sha256.
+
+    Optima come from the cache and are solved (once, then cached) when
+    missing; Delaunay weights are computed.
+
+    Raises:
+        TuneConfigError: the exact solver could not certify an optimum in
+            ``objective.exact_time_limit``.
+    """
+    from mwt.optima import optimum, read_optima
+    from mwt.solvers import solve
+
+    out: dict[str, float] = {}
+    for inst in setup.instances:
+        if setup.reference == "delaunay":
+            out[inst.sha256] = solve(inst, "delaunay", weight=setup.weight).weight
+            continue
+        path = cache_path(setup, inst)
+        if (inst.sha256, setup.weight) not in read_optima(path) and announce is not None:
+            announce(f"solving the certified optimum of {inst.id} (n={inst.n}), once")
+        try:
+            out[inst.sha256] = optimum(
+                inst, setup.weight, path=path, time_limit=setup.exact_time_limit
+            )
+        except RuntimeError as e:
+            raise TuneConfigError(
+                f"objective.reference = optimum: {e}; raise objective.exact_time_limit "
+                "or use objective.reference=delaunay"
+            ) from None
+    return out
+
+
+class Race:
+    """Evaluates trials of one study in one process."""
+
+    def __init__(self, setup: TuneSetup, refs: dict[str, float]) -> None:
+        self.setup = setup
+        self.refs = refs
+        self.store = RunStore.for_experiment(setup.name, setup.base)
+        self.store.runs_dir.mkdir(parents=True, exist_ok=True)
+        self.store.remove_stale_temp()
+        self.per_run = reports_each_run(str(setup.pruner.get("name")))
+        #: solver seconds of the runs this process executed (not those read back)
+        self.solver_seconds = 0.0
+        self.executed = 0
+        self.reused = 0
+
+    def result(self, run: Run) -> tuple[dict[str, Any], bool]:
+        """The run's record, and whether it was executed now (else read back).
+
+        Waits while another worker executes the same run.
+        """
+        path = self.store.path(run.key)
+        while True:
+            if path.exists():
+                return self.store.read(path), False
+            with self.store.claim(run.key) as claimed:
+                if claimed:
+                    if path.exists():
+                        return self.store.read(path), False
+                    rec = execute(run, self.setup.name)
+                    rec["part"] = PART
+                    self.store.write(rec)
+                    return rec, True
+            time.sleep(0.1)
+
+    def objective(self, trial: optuna.Trial) -> float:
+        """Suggest the trial's setting and race it; its mean gap in percent.
+
+        Raises:
+            optuna.TrialPruned: the pruner stopped it (its runs stay stored).
+            TrialError: the setting is not valid for the solver, or a run failed.
+        """
+        params = self.setup.space.suggest(trial)
+        try:
+            runs = self.setup.runs(params)
+        except PlanError as e:
+            raise TrialError(f"invalid setting {params}: {e}") from None
+        gaps: list[float] = []
+        seconds = 0.0
+        executed = 0
+        try:
+            for step, run in enumerate(runs):
+                rec, ran = self.result(run)
+                if rec["status"] != "ok":
+                    raise TrialError(
+                        f"run {run.key[:12]} ({run.instance.id}, seed {run.seed}) failed: "
+                        f"{rec['error']}"
+                    )
+                if ran:
+                    executed += 1
+                    seconds += float(rec["solver_seconds"] or 0.0)
+                ref = self.refs[run.instance.sha256]
+                gaps.append(100.0 * (float(rec["best_weight"]) - ref) / ref)
+                trial.report(gaps[-1] if self.per_run else statistics.fmean(gaps), step)
+                if step + 1 < len(runs) and trial.should_prune():
+                    raise optuna.TrialPruned(
+                        f"after {step + 1} of {len(runs)} runs (mean gap {statistics.fmean(gaps):.4g} %)"
+                    )
+        finally:
+            self.solver_seconds += seconds
+            self.executed += executed
+            self.reused += len(gaps) - executed
+            if gaps:
+                trial.set_user_attr("runs", len(gaps))
+                trial.set_user_attr("runs_executed", executed)
+                trial.set_user_attr("solver_seconds", seconds)
+                trial.set_user_attr("mean_gap_pct", statistics.fmean(gaps))
+        return statistics.fmean(gaps)
+
+
+def worker_name() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"

@@ -1,0 +1,204 @@
+"""A tuning worker: ask for a trial, race it, tell the result, until the study
+has ``n_trials``.
+
+``n_trials`` is the study's total, whichever workers, launches or machines
+ran them: a worker asks for a new trial only while the trials that count
+(complete, pruned, running, waiting) are fewer, and counting and asking
+happen under one lock (:class:`mwt.tuning.storage.TrialLock`), so
+concurrent workers never overshoot. Failed trials do not count: a trial
+whose worker died (its heartbeat stopped) is failed by the next worker that
+looks and re-queued with the same parameters (a waiting trial, which the
+next ask takes); a trial stopped by Ctrl-C is failed and replaced. A worker
+with nothing to ask for waits while other workers' trials run, since one of
+them may die and come back as a retry.
+
+Worker processes of a local launch run ``python -m mwt.tuning.worker INDEX``
+with the resolved config (JSON) on stdin.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import sys
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import optuna
+from optuna.exceptions import ExperimentalWarning
+from optuna.trial import FrozenTrial, TrialState
+
+from mwt.tuning.racing import Race, TrialError, worker_name
+from mwt.tuning.samplers import make_pruner, make_sampler
+from mwt.tuning.setup import TuneSetup
+from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+
+log = logging.getLogger(__name__)
+
+#: the trial states that count towards n_trials
+COUNTED = (TrialState.COMPLETE, TrialState.PRUNED, TrialState.RUNNING, TrialState.WAITING)
+FINISHED = (TrialState.COMPLETE, TrialState.PRUNED)
+
+#: a worker gives up after this many failed trials in a row (a solver bug, not a setting)
+MAX_CONSECUTIVE_FAILURES = 5
+
+
+class WorkerError(RuntimeError):
+    """A worker that cannot go on (every trial fails)."""
+
+
+@dataclass
+class Counts:
+    finished: int
+    running: int
+    waiting: int
+    failed: int
+
+    @property
+    def counted(self) -> int:
+        return self.finished + self.running + self.waiting
+
+
+def counts(study: optuna.Study) -> Counts:
+    trials = study.get_trials(deepcopy=False)
+    state = [t.state for t in trials]
+    return Counts(
+        finished=sum(s in FINISHED for s in state),
+        running=state.count(TrialState.RUNNING),
+        waiting=state.count(TrialState.WAITING),
+        failed=state.count(TrialState.FAIL),
+    )
+
+
+def quiet_optuna() -> None:
+    """Optuna's per-trial log lines and experimental warnings off (mwt prints its own)."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    warnings.filterwarnings("ignore", category=ExperimentalWarning)
+    # We run the heartbeat ourselves around study.ask/tell (see _run_trial).
+    warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used")
+
+
+def load(setup: TuneSetup, worker: int) -> optuna.Study:
+    """The study, with this worker's sampler and the pruner."""
+    return optuna.load_study(
+        study_name=setup.name,
+        storage=open_storage(setup.storage),
+        sampler=make_sampler(setup.sampler, setup.space, worker),
+        pruner=make_pruner(setup.pruner),
+    )
+
+
+@dataclass
+class WorkerReport:
+    trials: int = 0
+    failed: int = 0
+    solver_seconds: float = 0.0
+    wall_seconds: float = 0.0
+    executed: int = 0
+    reused: int = 0
+
+
+def run_worker(
+    setup: TuneSetup,
+    refs: dict[str, float],
+    worker: int,
+    on_trial: Callable[[optuna.Study, FrozenTrial | None], None] | None = None,
+    poll: float = 1.0,
+) -> WorkerReport:
+    """Work on the study until it has ``setup.n_trials`` finished trials.
+
+    ``on_trial(study, trial)`` is called after each trial this worker
+    finishes, and with ``None`` while it waits for other workers.
+    """
+    t0 = time.perf_counter()
+    quiet_optuna()
+    study = load(setup, worker)
+    lock = TrialLock(setup.storage, setup.folder, setup.name)
+    race = Race(setup, refs)
+    report = WorkerReport()
+    failures = 0
+    while True:
+        with lock.held():
+            fail_stale_trials(study)
+            c = counts(study)
+            trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
+        if trial is None:
+            if c.running == 0:
+                break
+            if on_trial is not None:
+                on_trial(study, None)
+            time.sleep(poll)  # others' trials run; one may die and come back as a retry
+            continue
+        frozen = _run_trial(study, trial, race)
+        report.trials += 1
+        if frozen.state == TrialState.FAIL:
+            report.failed += 1
+            failures += 1
+            log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
+            if failures >= MAX_CONSECUTIVE_FAILURES:
+                raise WorkerError(
+                    f"{failures} trials failed in a row; the last: {frozen.user_attrs.get('error')}"
+                )
+        else:
+            failures = 0
+        if on_trial is not None:
+            on_trial(study, frozen)
+    report.solver_seconds = race.solver_seconds
+    report.executed, report.reused = race.executed, race.reused
+    report.wall_seconds = time.perf_counter() - t0
+    return report
+
+
+def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTrial:
+    """Race one trial under its heartbeat and tell its outcome."""
+    storage = study._storage  # the storage the study was loaded with
+    trial.set_user_attr("worker", worker_name())
+    value: float | None = None
+    with heartbeat(storage, trial._trial_id):
+        try:
+            value = race.objective(trial)
+            state = TrialState.COMPLETE
+        except optuna.TrialPruned:
+            state = TrialState.PRUNED
+        except TrialError as e:
+            trial.set_user_attr("error", str(e))
+            state = TrialState.FAIL
+        except BaseException:  # Ctrl-C, SIGTERM, a bug: fail the trial, then stop
+            study.tell(trial, state=TrialState.FAIL)
+            raise
+    return study.tell(trial, value if state == TrialState.COMPLETE else None, state=state)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m mwt.tuning.worker INDEX`` with the resolved config on stdin."""
+    import signal
+
+    from mwt.tuning.racing import references
+    from mwt.tuning.setup import prepare
+
+    args = sys.argv[1:] if argv is None else argv
+    worker = int(args[0])
+
+    def terminate(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt  # the running trial is failed (and replaced), then exit
+
+    signal.signal(signal.SIGTERM, terminate)
+    setup = prepare(json.load(sys.stdin))
+    try:
+        report = run_worker(setup, references(setup), worker)
+    except KeyboardInterrupt:
+        return 130
+    except WorkerError as e:
+        print(f"mwt tune worker {worker}: {e}", file=sys.stderr)
+        return 1
+    json.dump(report.__dict__, sys.stdout)
+    return 0
+
+
+if __name__ == "__main__":
+    from mwt.tuning.worker import main as _main
+
+    sys.exit(_main())

@@ -1,0 +1,195 @@
+"""`mwt tune` in one process: configs, search spaces, keys, racing, resume,
+determinism, pruning, outputs and the held-out validation."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from hydra import compose, initialize_config_dir
+from optuna.trial import TrialState
+from tune_helpers import TINY, compose_tune, load_study, states
+
+from mwt.runner.config import CONF_DIR, register_configs
+from mwt.runner.plan import build_plan
+from mwt.store import RunStore, load_runs
+from mwt.tuning.setup import prepare
+from mwt.tuning.space import TuneConfigError, solver_params
+from mwt.tuning.task import run_tuning
+
+SHIPPED = ["aco_ld", "aco_smoke", "ga_ld", "ga_smoke"]
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_configs_compose_and_fit_the_solvers_declarations(tmp_path, name):
+    setup = prepare(compose_tune(tmp_path, [f"+tune={name}", "validate=true"]))
+    decl = solver_params(setup.solver.name)
+    for d in setup.space.dims:
+        p = decl.param_spec(d.name)
+        assert p.tunable
+        for v in d.choices or (d.low, d.high):
+            p.check(v)  # inside the declared range
+    if name.endswith("_ld"):  # LD 1-4 of 40..160, 2 seeds
+        assert sorted({i.n for i in setup.instances}) == [40, 80, 120, 160]
+        assert {i.id.split("-")[1] for i in setup.instances} == {"1", "2", "3", "4"}
+        assert setup.n_runs == 32
+    assert not list(tmp_path.rglob("*.db")), "checking a config must not create the study"
+
+
+def test_trial_runs_have_the_runners_keys_in_one_interleaved_order(tmp_path):
+    setup = prepare(compose_tune(tmp_path, ["+tune=aco_smoke"]))
+    params = {"alpha": 2, "beta": 3.5, "rho": 0.3, "elitist": False, "criterion": 2}
+    runs = setup.runs(params)
+    plan = build_plan(setup.study_config(params))  # what `mwt run` would key
+    assert sorted(r.key for r in runs) == sorted(r.key for r in plan.runs)
+    assert runs[0].params["alpha"] == 2.0 and isinstance(runs[0].params["alpha"], float)
+    # round r runs seed r on every instance, instances in config order
+    ids = [i.id for i in setup.instances]
+    assert [(r.instance.id, r.seed) for r in runs] == [(i, s) for s in (0, 1) for i in ids]
+    assert [r.key for r in setup.runs(params)] == [r.key for r in runs]  # fixed order
+
+
+BAD_SPACES = [
+    (["+space.nonsense={low:0,high:1}"], "space.nonsense: solver 'aco' has no parameter"),
+    (["++space.beta={lo:1,high:2}"], "space.beta: Key 'lo' not in 'SpaceParamConf'"),
+    (["++space.beta={low:one,high:2}"], "space.beta: Value 'one' of type 'str' could not be converted"),
+    (["++space.beta={low:8,high:2}"], "low = 8.0 must be less than high = 2.0"),
+    (["++space.rho={low:0.0,high:0.5}"], "space.rho.low = 0.0 is outside the solver's range"),
+    (["++space.alpha={low:-1,high:2}"], "outside the solver's range: alpha allows"),
+    (["++space.criterion={choices:[1,4]}"], "criterion = 4: allowed one of 1, 2, 3"),
+    (["+space.cycles={low:10,high:20}"], "cycles is not tunable"),
+    (["++space.rho={low:0.0,high:1.0,log:true}"], "space.rho.low = 0.0 is outside"),
+    (["++space.beta={low:0,high:5,log:true}"], "log scale needs low > 0"),
+    (["++space.elitist_weight.when={criterion:7}"], "criterion never takes this value"),
+    (["++space.elitist_weight.when={nope:true}"], "must name another tuned parameter"),
+    (["+space.q={low:0.5}"], "space.q: give high"),
+    (["sampler.name=annealing"], "sampler.name = 'annealing': unknown sampler; choose one of"),
+    (["pruner.name=hyperband2"], "pruner.name = 'hyperband2': unknown pruner"),
+    (["pruner.name=wilcoxon", "++pruner.wilcoxon={p_treshold:0.1}"], "pruner.wilcoxon (options of the wilcoxon pruner)"),
+    (["sampler.name=grid"], "the grid sampler takes no conditional parameters"),
+    (["sampler.name=grid", "~space.elitist_weight"], "space.alpha: the grid sampler needs choices"),
+    (["objective.reference=greedy"], "objective.reference = 'greedy'"),
+    (["budget.cycles=0"], "cycles = 0: allowed int in [1, inf)"),
+    (["+enqueue=[{beta:99.0}]"], "enqueue[0].beta = 99.0: outside the space"),
+    (["storage.url=nosuchscheme"], "not an SQLAlchemy URL"),
+    (["validate=true", "validation.instance.ids=[LD40-1]"], "are training instances"),
+]
+
+
+@pytest.mark.parametrize(("overrides", "message"), BAD_SPACES)
+def test_a_malformed_config_is_rejected_before_any_trial(tmp_path, overrides, message):
+    cfg = compose_tune(tmp_path, [*TINY, "n_trials=1", *overrides])
+    with pytest.raises(TuneConfigError, match=re.escape(message)):
+        run_tuning(cfg)
+    assert not list(tmp_path.rglob("optuna.db")) and not (tmp_path / "aco_smoke").exists()
+
+
+def test_resuming_a_study_of_six_after_three_runs_exactly_three(tmp_path):
+    first = run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=3"]))
+    assert (first.ran, first.complete) == (3, 3)
+    store = RunStore.for_experiment("aco_smoke", tmp_path)
+    runs_before = len(store.scan()[0])
+    again = run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=3"]))
+    assert again.ran == 0 and len(store.scan()[0]) == runs_before  # nothing to do
+    second = run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=6"]))
+    study = load_study(tmp_path, TINY)
+    assert second.ran == 3 and states(study) == {"COMPLETE": 6}
+    assert [t.number for t in study.trials] == list(range(6))
+
+
+def test_a_resumed_study_must_have_the_same_config(tmp_path):
+    run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=1"]))
+    with pytest.raises(TuneConfigError, match=r"created by another config \(it differs in: solver"):
+        run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=2", "budget.cycles=11"]))
+
+
+def test_same_seed_and_config_give_the_same_trials(tmp_path):
+    def sequence(base, seed):
+        run_tuning(compose_tune(base, [*TINY, "n_trials=5", f"sampler.seed={seed}"]))
+        return [(t.params, t.value) for t in load_study(base, TINY).trials]
+
+    a = sequence(tmp_path / "a", 0)
+    assert a == sequence(tmp_path / "b", 0)
+    assert a != sequence(tmp_path / "c", 1)
+    assert len({repr(p) for p, _ in a}) == 5
+
+
+def test_the_pruner_stops_a_clearly_worse_setting_before_its_last_run(tmp_path):
+    good = "{alpha:1.0,beta:5.0,rho:0.5,elitist:true,criterion:1,heuristic:inverse_distance}"
+    bad = "{alpha:0.0,beta:0.0,rho:0.5,elitist:false,criterion:1,heuristic:inverse_distance}"
+    cfg = [
+        *TINY,
+        "instance.ids=[LD40-1,LD40-2,LD40-3,LD40-4]",  # 8 runs per trial
+        "budget.cycles=30",
+        "pruner.name=wilcoxon",
+        "pruner.wilcoxon.n_startup_steps=0",
+        f"enqueue=[{good},{bad}]",
+        "n_trials=2",
+    ]
+    run_tuning(compose_tune(tmp_path, cfg))
+    first, second = load_study(tmp_path, cfg).trials
+    assert first.state == TrialState.COMPLETE and first.params["beta"] == 5.0
+    assert second.state == TrialState.PRUNED and second.params["beta"] == 0.0
+    assert 4 <= len(second.intermediate_values) < 8  # stopped before its last run
+    # every value it reported is worse than the good setting's on the same pair
+    for step, gap in second.intermediate_values.items():
+        assert gap > first.intermediate_values[step]
+    # the pruned trial's finished runs are records of the study, with their keys
+    df = load_runs("aco_smoke", base=tmp_path)
+    assert len(df) == 8 + len(second.intermediate_values)
+    assert set(df["status"]) == {"ok"} and (df["part"] == "tune").all()
+
+
+def test_outputs_tuned_config_runs_with_the_tuning_keys_and_report(tmp_path):
+    cfg = [*TINY, "n_trials=4", "outputs.plots=true"]
+    summary = run_tuning(compose_tune(tmp_path, cfg))
+    tuned = tmp_path / "conf" / "solver" / "tuned" / "aco_smoke.yaml"
+    report = tmp_path / "reports" / "aco_smoke"
+    assert tuned in summary.outputs and (report / "tuning.md") in summary.outputs
+    assert (report / "optuna_history.png").stat().st_size > 1000
+    assert (report / "trials.csv").read_text().count("\n") == 5
+    text = (report / "tuning.md").read_text()
+    assert f"Trial {summary.best_trial}:" in text and "optuna-dashboard sqlite:///" in text
+    # `mwt run solver=tuned/aco_smoke` on the training instances: every run is stored
+    register_configs()
+    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+        run_cfg = compose(
+            "config",
+            overrides=[
+                f"hydra.searchpath=[file://{tmp_path / 'conf'}]",
+                "solver=tuned/aco_smoke",
+                "instance=collection",
+                "instance.ids=[LD40-1,LD40-2]",
+                "weight=squared",
+                "repeats=2",
+                f"base={tmp_path}",
+            ],
+        )
+    keys = {r.key for r in build_plan(run_cfg).runs}
+    stored = set(RunStore.for_experiment("aco_smoke", tmp_path).scan()[0])
+    assert len(keys) == 4 and keys <= stored
+    assert build_plan(run_cfg).runs[0].params["beta"] == summary.best_params["beta"]
+
+
+def test_validation_compares_tuned_paper_and_defaults_on_held_out_instances(tmp_path):
+    cfg = [
+        *TINY,
+        "n_trials=3",
+        "validate=true",
+        "validation.instance.ids=[LD40-5,LD40-6,LD40-7]",
+        "validation.repeats=2",
+    ]
+    summary = run_tuning(compose_tune(tmp_path, cfg))
+    report = tmp_path / "reports" / "aco_smoke"
+    assert report / "validation.md" in summary.outputs
+    text = (report / "validation.md").read_text()
+    for label in ("tuned", "paper", "default", "Holm"):
+        assert label in text
+    df = load_runs("aco_smoke_validation", base=tmp_path)
+    assert set(df["instance_id"]) == {"LD40-5", "LD40-6", "LD40-7"}
+    assert len(df) == 3 * 2 * 3  # 3 settings (all different here) x 3 instances x 2 seeds
+    assert (df["param.cycles"] == 10).all()  # every setting has the tuning budget
+    # `mwt validate-tuning` reruns nothing: every run is stored
+    again = run_tuning(compose_tune(tmp_path, [*cfg, "mode=validate"]))
+    assert len(load_runs("aco_smoke_validation", base=tmp_path)) == 18
+    assert list(again.table["setting"]) == ["tuned", "paper", "default"]

@@ -168,9 +168,9 @@ class HeartbeatJournalStorage(JournalStorage, BaseHeartbeat):
 
 def open_storage(target: StorageTarget) -> optuna.storages.BaseStorage:
     """The Optuna storage of ``target`` (tables or journal file created if missing)."""
-    retry = RetryHeartbeatStaleTrialCallback(max_retry=target.max_retry)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ExperimentalWarning)
+        retry = RetryHeartbeatStaleTrialCallback(max_retry=target.max_retry)
         if target.kind == "journal":
             path = Path(target.url)
             path.parent.mkdir(parents=True, exist_ok=True)

@@ -43,10 +43,22 @@ def test_trial_runs_have_the_runners_keys_in_one_interleaved_order(tmp_path):
     plan = build_plan(setup.study_config(params))  # what `mwt run` would key
     assert sorted(r.key for r in runs) == sorted(r.key for r in plan.runs)
     assert runs[0].params["alpha"] == 2.0 and isinstance(runs[0].params["alpha"], float)
-    # round r runs seed r on every instance, instances in config order
+    # round r runs seed r on every instance, instances interleaved by size
     ids = [i.id for i in setup.instances]
+    assert ids == ["LD40-1", "LD80-1", "LD40-2"]
     assert [(r.instance.id, r.seed) for r in runs] == [(i, s) for s in (0, 1) for i in ids]
     assert [r.key for r in setup.runs(params)] == [r.key for r in runs]  # fixed order
+
+
+def test_a_trial_keeps_every_training_instances_precomputation(tmp_path):
+    import mwt.solvers.aco as aco
+    from mwt.tuning.racing import Race
+
+    setup = prepare(compose_tune(tmp_path, ["+tune=aco_ld"]))
+    ids = [i.id for i in setup.instances]
+    assert ids[:4] == ["LD40-1", "LD80-1", "LD120-1", "LD160-1"]  # every size early
+    Race(setup, {})
+    assert aco._CACHE_SIZE >= len(ids) == 16  # else each run rebuilds its instance
 
 
 BAD_SPACES = [
@@ -193,3 +205,14 @@ def test_validation_compares_tuned_paper_and_defaults_on_held_out_instances(tmp_
     again = run_tuning(compose_tune(tmp_path, [*cfg, "mode=validate"]))
     assert len(load_runs("aco_smoke_validation", base=tmp_path)) == 18
     assert list(again.table["setting"]) == ["tuned", "paper", "default"]
+
+
+@pytest.mark.parametrize("sampler", ["cmaes", "random", "qmc", "grid"])
+def test_every_sampler_runs_a_study(tmp_path, sampler):
+    over = [*TINY, "n_trials=3", f"sampler.name={sampler}"]
+    if sampler == "grid":  # a finite space: the categorical parameters only
+        over += ["~space.alpha", "~space.beta", "~space.rho", "~space.elitist_weight"]
+    summary = run_tuning(compose_tune(tmp_path, over))
+    trials = load_study(tmp_path, over).trials
+    assert summary.ok and states(load_study(tmp_path, over)) == {"COMPLETE": 3}
+    assert len({repr(sorted(t.params.items())) for t in trials}) == 3

@@ -27,9 +27,11 @@ import optuna
 from mwt.instances.base import Instance
 from mwt.runner.execute import execute
 from mwt.runner.plan import PlanError, Run
+from mwt.solvers import get_solver
 from mwt.store.files import RunStore
 from mwt.tuning.samplers import reports_each_run
-from mwt.tuning.setup import TuneConfigError, TuneSetup
+from mwt.tuning.setup import TuneSetup
+from mwt.tuning.space import TuneConfigError
 
 #: The part name of the tuning runs' records (their key does not depend on it).
 PART = "tune"
@@ -83,16 +85,37 @@ def references(
     return out
 
 
+def keep_precomputations(setup: TuneSetup) -> None:
+    """Let the solver keep the per-instance precomputation of every training instance.
+
+    A trial cycles over all of them, and the ACO facade keeps only its 8 most
+    recent instances (candidate edges and crossing table, 0.2 s to build at
+    n = 160, 27 MB): with 16 training instances every run would rebuild its
+    instance, most of a short run's time. About 110 MB for aco_ld.
+    TEMPORARY: this sets the facade's private cache size until issue 10 gives
+    it a public knob.
+    """
+    if setup.solver.name == "aco":
+        from mwt.solvers import aco
+
+        aco._CACHE_SIZE = max(aco._CACHE_SIZE, len(setup.instances))
+
+
 class Race:
     """Evaluates trials of one study in one process."""
 
     def __init__(self, setup: TuneSetup, refs: dict[str, float]) -> None:
+        keep_precomputations(setup)
         self.setup = setup
         self.refs = refs
         self.store = RunStore.for_experiment(setup.name, setup.base)
         self.store.runs_dir.mkdir(parents=True, exist_ok=True)
         self.store.remove_stale_temp()
-        self.per_run = reports_each_run(str(setup.pruner.get("name")))
+        pruner = str(setup.pruner.get("name"))
+        self.per_run = reports_each_run(pruner)
+        #: without a pruner nothing reads the intermediate values (each is a storage write)
+        self.reports = pruner != "none"
+        self.version = get_solver(setup.solver.name).fingerprint
         #: solver seconds of the runs this process executed (not those read back)
         self.solver_seconds = 0.0
         self.executed = 0
@@ -101,16 +124,21 @@ class Race:
     def result(self, run: Run) -> tuple[dict[str, Any], bool]:
         """The run's record, and whether it was executed now (else read back).
 
-        Waits while another worker executes the same run.
+        A stored record of another solver version (older code) is rerun and
+        replaced. Waits while another worker executes the same run.
         """
         path = self.store.path(run.key)
         while True:
             if path.exists():
-                return self.store.read(path), False
+                rec = self.store.read(path)
+                if rec.get("solver_version") == self.version:
+                    return rec, False
             with self.store.claim(run.key) as claimed:
                 if claimed:
                     if path.exists():
-                        return self.store.read(path), False
+                        rec = self.store.read(path)
+                        if rec.get("solver_version") == self.version:
+                            return rec, False  # another worker ran it meanwhile
                     rec = execute(run, self.setup.name)
                     rec["part"] = PART
                     self.store.write(rec)
@@ -145,6 +173,8 @@ class Race:
                     seconds += float(rec["solver_seconds"] or 0.0)
                 ref = self.refs[run.instance.sha256]
                 gaps.append(100.0 * (float(rec["best_weight"]) - ref) / ref)
+                if not self.reports:
+                    continue
                 trial.report(gaps[-1] if self.per_run else statistics.fmean(gaps), step)
                 if step + 1 < len(runs) and trial.should_prune():
                     raise optuna.TrialPruned(

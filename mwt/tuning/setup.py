@@ -133,9 +133,9 @@ class TuneSetup:
 
         The keys are those ``mwt run`` gives the same setting (tests check it
         against the runner's planner), so a record is shared with any study
-        that ran it. The order is fixed and shared by all trials: round r runs
-        the r-th seed on every instance, instances in config order, so a
-        pruner comparing two trials after k runs compares them on the same pairs.
+        that ran it. The order (:func:`racing_order`) is fixed and shared by
+        all trials, so a pruner comparing two trials after k runs compares
+        them on the same pairs.
 
         Raises:
             PlanError: the combination is not a valid setting of the solver.
@@ -155,14 +155,36 @@ class TuneSetup:
 
     def fingerprint(self) -> dict[str, Any]:
         """What makes two launches the same study (checked when a study is resumed)."""
+        from mwt.solvers import get_solver
+
         return {
             "solver": self.solver_conf,
+            "solver_version": get_solver(self.solver.name).fingerprint,
             "space": self.config.get("space"),
             "instances": [i.sha256 for i in self.instances],
             "seeds": self.seeds,
             "weight": self.weight,
             "reference": self.reference,
         }
+
+
+def racing_order(per_instance: list[list[Run]]) -> list[tuple[Instance, int | None]]:
+    """The (instance, seed) pairs of a trial in the order it runs them.
+
+    The instances are interleaved by size (the first of each size, smallest
+    size first, then the second of each size, ...), and round r runs the r-th
+    seed on every instance. So after k runs every trial has been measured on
+    the same k pairs, which cover the sizes as evenly as k allows.
+    """
+    by_size: dict[int, list[list[Run]]] = {}
+    for runs in per_instance:
+        by_size.setdefault(runs[0].instance.n, []).append(runs)
+    groups = [by_size[n] for n in sorted(by_size)]
+    mixed = [g[i] for i in range(max(map(len, groups))) for g in groups if i < len(g)]
+    out: list[tuple[Instance, int | None]] = []
+    for i in range(max(len(runs) for runs in mixed)):
+        out.extend((runs[i].instance, runs[i].seed) for runs in mixed if i < len(runs))
+    return out
 
 
 def _container(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
@@ -282,14 +304,8 @@ def prepare(cfg: DictConfig | Mapping[str, Any]) -> TuneSetup:
     per_instance: OrderedDict[str, list[Run]] = OrderedDict()
     for r in plan.runs:
         per_instance.setdefault(r.instance.sha256, []).append(r)
-    setup.instances = [runs[0].instance for runs in per_instance.values()]
-    depth = max(len(v) for v in per_instance.values())
-    setup.pairs = [
-        (runs[i].instance, runs[i].seed)
-        for i in range(depth)
-        for runs in per_instance.values()
-        if i < len(runs)
-    ]
+    setup.pairs = racing_order(list(per_instance.values()))
+    setup.instances = list({inst.sha256: inst for inst, _ in setup.pairs}.values())
     if sampler_conf.get("name") == "grid":
         size = 1
         for values in space.grid().values():

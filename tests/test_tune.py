@@ -64,7 +64,10 @@ def test_a_trial_keeps_every_training_instances_precomputation(tmp_path):
 BAD_SPACES = [
     (["+space.nonsense={low:0,high:1}"], "space.nonsense: solver 'aco' has no parameter"),
     (["++space.beta={lo:1,high:2}"], "space.beta: Key 'lo' not in 'SpaceParamConf'"),
-    (["++space.beta={low:one,high:2}"], "space.beta: Value 'one' of type 'str' could not be converted"),
+    (
+        ["++space.beta={low:one,high:2}"],
+        "space.beta: Value 'one' of type 'str' could not be converted",
+    ),
     (["++space.beta={low:8,high:2}"], "low = 8.0 must be less than high = 2.0"),
     (["++space.rho={low:0.0,high:0.5}"], "space.rho.low = 0.0 is outside the solver's range"),
     (["++space.alpha={low:-1,high:2}"], "outside the solver's range: alpha allows"),
@@ -77,7 +80,10 @@ BAD_SPACES = [
     (["+space.q={low:0.5}"], "space.q: give high"),
     (["sampler.name=annealing"], "sampler.name = 'annealing': unknown sampler; choose one of"),
     (["pruner.name=hyperband2"], "pruner.name = 'hyperband2': unknown pruner"),
-    (["pruner.name=wilcoxon", "++pruner.wilcoxon={p_treshold:0.1}"], "pruner.wilcoxon (options of the wilcoxon pruner)"),
+    (
+        ["pruner.name=wilcoxon", "++pruner.wilcoxon={p_treshold:0.1}"],
+        "pruner.wilcoxon (options of the wilcoxon pruner)",
+    ),
     (["sampler.name=grid"], "the grid sampler takes no conditional parameters"),
     (["sampler.name=grid", "~space.elitist_weight"], "space.alpha: the grid sampler needs choices"),
     (["objective.reference=greedy"], "objective.reference = 'greedy'"),
@@ -93,13 +99,13 @@ def test_a_malformed_config_is_rejected_before_any_trial(tmp_path, overrides, me
     cfg = compose_tune(tmp_path, [*TINY, "n_trials=1", *overrides])
     with pytest.raises(TuneConfigError, match=re.escape(message)):
         run_tuning(cfg)
-    assert not list(tmp_path.rglob("optuna.db")) and not (tmp_path / "aco_smoke").exists()
+    assert not list(tmp_path.rglob("optuna.db")) and not (tmp_path / "tune_test").exists()
 
 
 def test_resuming_a_study_of_six_after_three_runs_exactly_three(tmp_path):
     first = run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=3"]))
     assert (first.ran, first.complete) == (3, 3)
-    store = RunStore.for_experiment("aco_smoke", tmp_path)
+    store = RunStore.for_experiment("tune_test", tmp_path)
     runs_before = len(store.scan()[0])
     again = run_tuning(compose_tune(tmp_path, [*TINY, "n_trials=3"]))
     assert again.ran == 0 and len(store.scan()[0]) == runs_before  # nothing to do
@@ -147,7 +153,7 @@ def test_the_pruner_stops_a_clearly_worse_setting_before_its_last_run(tmp_path):
     for step, gap in second.intermediate_values.items():
         assert gap > first.intermediate_values[step]
     # the pruned trial's finished runs are records of the study, with their keys
-    df = load_runs("aco_smoke", base=tmp_path)
+    df = load_runs("tune_test", base=tmp_path)
     assert len(df) == 8 + len(second.intermediate_values)
     assert set(df["status"]) == {"ok"} and (df["part"] == "tune").all()
 
@@ -155,21 +161,21 @@ def test_the_pruner_stops_a_clearly_worse_setting_before_its_last_run(tmp_path):
 def test_outputs_tuned_config_runs_with_the_tuning_keys_and_report(tmp_path):
     cfg = [*TINY, "n_trials=4", "outputs.plots=true"]
     summary = run_tuning(compose_tune(tmp_path, cfg))
-    tuned = tmp_path / "conf" / "solver" / "tuned" / "aco_smoke.yaml"
-    report = tmp_path / "reports" / "aco_smoke"
+    tuned = tmp_path / "conf" / "solver" / "tuned" / "tune_test.yaml"
+    report = tmp_path / "reports" / "tune_test"
     assert tuned in summary.outputs and (report / "tuning.md") in summary.outputs
     assert (report / "optuna_history.png").stat().st_size > 1000
     assert (report / "trials.csv").read_text().count("\n") == 5
     text = (report / "tuning.md").read_text()
     assert f"Trial {summary.best_trial}:" in text and "optuna-dashboard sqlite:///" in text
-    # `mwt run solver=tuned/aco_smoke` on the training instances: every run is stored
+    # `mwt run solver=tuned/tune_test` on the training instances: every run is stored
     register_configs()
     with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
         run_cfg = compose(
             "config",
             overrides=[
                 f"hydra.searchpath=[file://{tmp_path / 'conf'}]",
-                "solver=tuned/aco_smoke",
+                "solver=tuned/tune_test",
                 "instance=collection",
                 "instance.ids=[LD40-1,LD40-2]",
                 "weight=squared",
@@ -178,7 +184,7 @@ def test_outputs_tuned_config_runs_with_the_tuning_keys_and_report(tmp_path):
             ],
         )
     keys = {r.key for r in build_plan(run_cfg).runs}
-    stored = set(RunStore.for_experiment("aco_smoke", tmp_path).scan()[0])
+    stored = set(RunStore.for_experiment("tune_test", tmp_path).scan()[0])
     assert len(keys) == 4 and keys <= stored
     assert build_plan(run_cfg).runs[0].params["beta"] == summary.best_params["beta"]
 
@@ -192,22 +198,30 @@ def test_validation_compares_tuned_paper_and_defaults_on_held_out_instances(tmp_
         "validation.repeats=2",
     ]
     summary = run_tuning(compose_tune(tmp_path, cfg))
-    report = tmp_path / "reports" / "aco_smoke"
-    assert report / "validation.md" in summary.outputs
+    report = tmp_path / "reports" / "tune_test"
+    assert report / "validation.md" in summary.validation.outputs
     text = (report / "validation.md").read_text()
     for label in ("tuned", "paper", "default", "Holm"):
         assert label in text
-    df = load_runs("aco_smoke_validation", base=tmp_path)
+    df = load_runs("tune_test_validation", base=tmp_path)
     assert set(df["instance_id"]) == {"LD40-5", "LD40-6", "LD40-7"}
     assert len(df) == 3 * 2 * 3  # 3 settings (all different here) x 3 instances x 2 seeds
     assert (df["param.cycles"] == 10).all()  # every setting has the tuning budget
     # `mwt validate-tuning` reruns nothing: every run is stored
     again = run_tuning(compose_tune(tmp_path, [*cfg, "mode=validate"]))
-    assert len(load_runs("aco_smoke_validation", base=tmp_path)) == 18
+    assert len(load_runs("tune_test_validation", base=tmp_path)) == 18
     assert list(again.table["setting"]) == ["tuned", "paper", "default"]
 
 
-@pytest.mark.parametrize("sampler", ["cmaes", "random", "qmc", "grid"])
+@pytest.mark.parametrize(
+    "sampler",
+    [
+        "cmaes",
+        "random",
+        pytest.param("qmc", marks=pytest.mark.slow),
+        pytest.param("grid", marks=pytest.mark.slow),
+    ],
+)
 def test_every_sampler_runs_a_study(tmp_path, sampler):
     over = [*TINY, "n_trials=3", f"sampler.name={sampler}"]
     if sampler == "grid":  # a finite space: the categorical parameters only

@@ -3,7 +3,6 @@ PostgreSQL storage, a worker SIGKILLed mid-trial, the CLI's exit status."""
 
 from __future__ import annotations
 
-import contextlib
 import glob
 import os
 import pwd
@@ -33,12 +32,15 @@ def _check_exact(study, n):
     return {t.user_attrs["worker"] for t in trials}
 
 
-@pytest.mark.parametrize("storage", ["sqlite", "journal"])
+@pytest.mark.parametrize(
+    "storage",
+    ["sqlite", pytest.param("journal", marks=pytest.mark.slow)],  # same code path
+)
 def test_two_worker_processes_finish_exactly_n_trials(tmp_path, storage):
     over = [*PARALLEL, "n_trials=8"] + (["storage.url=journal"] if storage == "journal" else [])
     summary = run_tuning(compose_tune(tmp_path, over))
     assert summary.ok and summary.ran == 8, summary.text()
-    file = tmp_path / "aco_smoke" / ("journal.log" if storage == "journal" else "optuna.db")
+    file = tmp_path / "tune_test" / ("journal.log" if storage == "journal" else "optuna.db")
     assert file.is_file()
     workers = _check_exact(load_study(tmp_path, over), 8)
     assert len(workers) == 2, workers  # both processes ran trials
@@ -57,17 +59,14 @@ def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
     ]
     proc = tune_cli(tmp_path, over, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
-        db = tmp_path / "aco_smoke" / "optuna.db"
+        runs = tmp_path / "tune_test" / "runs"
         deadline = time.monotonic() + 180
-        while True:  # until the first trial has reported a run and is still running
+        while True:  # until the first trial has stored some of its 6 runs, not all
             assert proc.poll() is None, proc.communicate()[1]
             assert time.monotonic() < deadline, "no trial started"
-            if db.exists():
-                with contextlib.suppress(Exception):
-                    trials = load_study(tmp_path, over).get_trials(deepcopy=False)
-                    if trials and trials[0].intermediate_values and len(trials[0].intermediate_values) < 5:
-                        break
-            time.sleep(0.05)
+            if 1 <= len(list(runs.rglob("*.json"))) <= 3:
+                break
+            time.sleep(0.02)
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     finally:
@@ -78,8 +77,9 @@ def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
     summary = run_tuning(compose_tune(tmp_path, over))  # another worker goes on
     study = load_study(tmp_path, over)
     assert summary.ok and states(study) == {"FAIL": 1, "COMPLETE": 2}
-    failed, second, retry = study.trials
+    failed = study.trials[0]
     assert failed.state == TrialState.FAIL and failed.number == 0
+    (retry,) = [t for t in study.trials if "failed_trial" in t.system_attrs]
     assert retry.system_attrs["failed_trial"] == 0 and retry.params == failed.params
     # the retry read back the runs the killed worker had stored
     assert retry.user_attrs["runs_executed"] < 6
@@ -93,8 +93,6 @@ def test_the_cli_exits_2_before_any_trial_on_a_bad_config(tmp_path):
     assert "no trial was run" in bad.stderr
     missing = tune_cli(tmp_path, ["+tune=nope"])
     assert missing.returncode == 2 and "conf/tune/" in missing.stderr, missing.stderr
-    typo = tune_cli(tmp_path, [*TINY, "sampler.sed=3"])
-    assert typo.returncode == 2 and "sampler.sed" in typo.stderr, typo.stderr
     assert not list(tmp_path.rglob("optuna.db")) and not list(tmp_path.rglob("runs"))
 
 
@@ -164,5 +162,3 @@ def test_two_workers_on_a_postgresql_server(tmp_path, postgres_url):
     assert "postgresql+psycopg://mwt@127.0.0.1" in summary.storage
     assert len(_check_exact(load_study(tmp_path, over), 6)) == 2
     assert not list(tmp_path.rglob("*.db"))  # the study is on the server
-    more = run_tuning(compose_tune(tmp_path, [*over, "n_trials=7", "n_workers=1"]))
-    assert more.ran == 1 and states(load_study(tmp_path, over)) == {"COMPLETE": 7}

@@ -19,9 +19,11 @@ from mwt.tuning.storage import open_storage
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: aco_smoke made tiny: 2 instances x 2 seeds, 10 cycles of 5 ants (a trial is ~0.1 s)
+#: aco_smoke made tiny: 2 instances x 2 seeds, 10 cycles of 5 ants (a trial is ~0.1 s),
+#: under a name of its own (not the repository's conf/solver/tuned/aco_smoke.yaml)
 TINY = [
     "+tune=aco_smoke",
+    "name=tune_test",
     "instance.ids=[LD40-1,LD40-2]",
     "budget.cycles=10",
     "budget.ants=5",

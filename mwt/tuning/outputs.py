@@ -57,8 +57,8 @@ def write_tuned_config(setup: TuneSetup, study: optuna.Study, best: FrozenTrial)
     lines = [
         f"# Tuned by `mwt tune` (study {setup.name}, {date}): trial {best.number} of {n_done},",
         f"# mean gap {best.value:.6g} % to the {setup.reference} over "
-        f"{len(setup.instances)} training instances x {setup.n_runs // max(len(setup.instances), 1)}"
-        " seeds,",
+        f"{len(setup.instances)} training instances x "
+        f"{setup.n_runs // max(len(setup.instances), 1)} seeds,",
         f"# {setup.weight} weight, budget {budget}. Use: mwt run solver=tuned/{setup.name} ...",
         "# Every parameter is listed, so this setting does not move when conf/solver/ changes.",
         "defaults:",

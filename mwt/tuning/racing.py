@@ -50,9 +50,7 @@ def cache_path(setup: TuneSetup, inst: Instance) -> os.PathLike[str] | None:
     return setup.folder / "optima.csv"
 
 
-def references(
-    setup: TuneSetup, announce: Callable[[str], None] | None = None
-) -> dict[str, float]:
+def references(setup: TuneSetup, announce: Callable[[str], None] | None = None) -> dict[str, float]:
     """The reference weight of every training instance, by sha256.
 
     Optima come from the cache and are solved (once, then cached) when
@@ -178,7 +176,8 @@ class Race:
                 trial.report(gaps[-1] if self.per_run else statistics.fmean(gaps), step)
                 if step + 1 < len(runs) and trial.should_prune():
                     raise optuna.TrialPruned(
-                        f"after {step + 1} of {len(runs)} runs (mean gap {statistics.fmean(gaps):.4g} %)"
+                        f"after {step + 1} of {len(runs)} runs "
+                        f"(mean gap {statistics.fmean(gaps):.4g} %)"
                     )
         finally:
             self.solver_seconds += seconds

@@ -150,7 +150,9 @@ class TuneSetup:
                 seed=seed,
                 weight=self.weight,
             )
-            out.append(Run(key, len(out), "tune", inst, self.solver.name, resolved, seed, self.weight))
+            out.append(
+                Run(key, len(out), "tune", inst, self.solver.name, resolved, seed, self.weight)
+            )
         return out
 
     def fingerprint(self) -> dict[str, Any]:
@@ -193,7 +195,9 @@ def _container(cfg: DictConfig | Mapping[str, Any]) -> dict[str, Any]:
             out = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
         except MissingMandatoryValue as e:
             key = e.full_key or "name"
-            hint = " (choose a tuning config: +tune=<name>, see conf/tune/)" if key == "name" else ""
+            hint = (
+                " (choose a tuning config: +tune=<name>, see conf/tune/)" if key == "name" else ""
+            )
             raise TuneConfigError(f"{key}: missing value{hint}") from None
         assert isinstance(out, dict)
         out.pop("hydra", None)
@@ -221,7 +225,9 @@ def _check_params(
             p = solver.param_spec(str(k))
             p.check(float(v) if p.type is float and type(v) is int else v, where=f"{where}.")
         except ValueError as e:
-            raise TuneConfigError(str(e) if str(e).startswith(where) else f"{where}.{k}: {e}") from None
+            raise TuneConfigError(
+                str(e) if str(e).startswith(where) else f"{where}.{k}: {e}"
+            ) from None
         if tunable_only and not p.tunable:
             raise TuneConfigError(f"{where}.{k}: not a tunable parameter of {solver.name}")
         out[str(k)] = v

@@ -245,9 +245,7 @@ def _dimension(p: ParamSpecLike, conf: Mapping[str, Any]) -> Dimension:
     return Dimension(name, "categorical", choices=tuple(checked), when=when)
 
 
-def _range(
-    p: ParamSpecLike, low: Any, high: Any, log: bool, step: Any, when: tuple
-) -> Dimension:
+def _range(p: ParamSpecLike, low: Any, high: Any, log: bool, step: Any, when: tuple) -> Dimension:
     name, where = p.name, f"space.{p.name}"
     allowed = declared_range(p)
     for what, given, declared, is_open in (

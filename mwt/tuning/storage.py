@@ -90,7 +90,8 @@ def resolve(conf: Any, base: Path, name: str) -> StorageTarget:
     grace = 2 * interval + 10 if grace is None else grace
     if isinstance(grace, bool) or not isinstance(grace, int) or grace <= interval:
         raise TuneConfigError(
-            f"storage.grace_period = {grace!r}: give whole seconds > heartbeat_interval ({interval})"
+            f"storage.grace_period = {grace!r}: give whole seconds > "
+            f"heartbeat_interval ({interval})"
         )
     retry = conf.get("max_retry")
     if isinstance(retry, bool) or not isinstance(retry, int) or retry < 0:
@@ -289,7 +290,9 @@ def _rdb_lock(url: str, name: str) -> Iterator[None]:
                 try:
                     yield
                 finally:
-                    conn.execute(sqlalchemy.text("SELECT RELEASE_LOCK(:n)"), {"n": f"mwt-{name}"[:64]})
+                    conn.execute(
+                        sqlalchemy.text("SELECT RELEASE_LOCK(:n)"), {"n": f"mwt-{name}"[:64]}
+                    )
     finally:
         engine.dispose()
 

@@ -53,6 +53,7 @@ class TuneSummary:
     outputs: list[Path] = field(default_factory=list)
     worker_errors: list[str] = field(default_factory=list)
     dashboard: str = ""
+    validation: Any = None  # a ValidationResult when the validation ran
 
     @property
     def ok(self) -> bool:
@@ -67,10 +68,13 @@ class TuneSummary:
         ]
         if self.best_trial is not None:
             lines.append(
-                f"best: trial {self.best_trial}, mean gap {self.best_value:.4g} %, {self.best_params}"
+                f"best: trial {self.best_trial}, mean gap {self.best_value:.4g} %, "
+                f"{self.best_params}"
             )
         lines += [f"wrote {p}" for p in self.outputs]
         lines += [f"  worker failed: {e}" for e in self.worker_errors]
+        if self.validation is not None:
+            lines.append(self.validation.text())
         return "\n".join(lines)
 
 
@@ -130,7 +134,9 @@ class _Bar:
         self.bar.n = min(c.finished, self.bar.total)
         best = _best(study)
         if best is not None:
-            self.bar.set_postfix_str(f"best {best.value:.4g} % (trial {best.number})", refresh=False)
+            self.bar.set_postfix_str(
+                f"best {best.value:.4g} % (trial {best.number})", refresh=False
+            )
         if trial is not None and not self.bar.disable:
             self.bar.write(_trial_line(trial))
         self.bar.refresh()
@@ -254,7 +260,6 @@ def run_tuning(cfg: DictConfig | Mapping[str, Any]) -> TuneSummary:
     if setup.validate and best is not None:
         from mwt.tuning.validation import validate_tuning
 
-        validation = validate_tuning(setup, study=study)
-        summary.outputs += validation.outputs
+        summary.validation = validate_tuning(setup, study=study)
     summary.seconds = time.perf_counter() - t0
     return summary

@@ -107,10 +107,10 @@ def _study(setup: TuneSetup, settings: Mapping[str, Mapping[str, Any]]) -> DictC
 def check_validation(setup: TuneSetup) -> None:
     """Check the validation config (instances, seeds, settings) before any trial."""
     try:
-        build_plan(_study(setup, _settings(setup, None)))
+        plan = build_plan(_study(setup, _settings(setup, None)))
     except (PlanError, InstanceConfigError, ValueError) as e:
         raise TuneConfigError(f"validation: {e}") from None
-    held = {r.instance.sha256 for r in build_plan(_study(setup, _settings(setup, None))).runs}
+    held = {r.instance.sha256 for r in plan.runs}
     shared = [i.id for i in setup.instances if i.sha256 in held]
     if shared:
         raise TuneConfigError(
@@ -192,9 +192,13 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
             if key in df.index:
                 w = float(df.at[key, "best_weight"])
                 gap = 100.0 * (w - refs[sha]) / refs[sha]
-                long.append({"setting": label, "instance": instances[sha].id, "seed": seed, "gap": gap})
+                long.append(
+                    {"setting": label, "instance": instances[sha].id, "seed": seed, "gap": gap}
+                )
     runs = pd.DataFrame(long)
-    per_instance = runs.pivot_table(index="instance", columns="setting", values="gap", aggfunc="mean")
+    per_instance = runs.pivot_table(
+        index="instance", columns="setting", values="gap", aggfunc="mean"
+    )
     table = (
         runs.groupby("setting", sort=False)["gap"]
         .agg(runs="count", mean_gap_pct="mean", median_gap_pct="median", std="std", best="min")
@@ -205,11 +209,12 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
     folder = reports_dir(setup)
     folder.mkdir(parents=True, exist_ok=True)
     per_instance.to_csv(folder / "validation.csv")
-    outputs = [folder / "validation.csv", _write_md(setup, cfg, settings, labels, table, tests, folder)]
+    outputs = [
+        folder / "validation.csv",
+        _write_md(setup, cfg, settings, labels, table, tests, folder),
+    ]
     outputs.append(_boxplot(runs, folder / "validation_boxplot.png"))
-    result = ValidationResult(setup.name, table, tests, outputs)
-    print(result.text(), file=sys.stderr)
-    return result
+    return ValidationResult(setup.name, table, tests, outputs)
 
 
 def _boxplot(runs: pd.DataFrame, path: Path) -> Path:
@@ -248,9 +253,14 @@ def _write_md(
         + f"; runs in the study `{cfg.name}` (`mwt report {cfg.name}`).\n",
         "## Settings\n",
     ]
+    defaults = {p.name: p.default for p in setup.solver.param_specs}
     for first, label in labels.items():
-        shown = {k: v for k, v in settings[first].items() if k != "name"}
-        lines.append(f"- **{label}**: {shown or '(declared defaults)'}")
+        shown = {
+            k: v for k, v in settings[first].items() if k != "name" and defaults.get(k, v) != v
+        }
+        shown.update({k: v for k, v in settings[first].items() if k in _budget(setup)})
+        text = ", ".join(f"{k} = {v}" for k, v in shown.items())
+        lines.append(f"- **{label}**: {text} (other parameters: the declared defaults)")
     lines += ["\n## Gap to the certified optimum (%), all runs\n"]
     lines.append("| setting | runs | mean | median | std | best |")
     lines.append("|---|---|---|---|---|---|")
@@ -263,7 +273,8 @@ def _write_md(
         "\n## Paired tests over the instances (mean gap per instance)\n",
         "Wilcoxon signed-rank, two-sided, Holm-corrected; wins = instances where the "
         "first setting's mean gap is lower.\n",
-        "| setting | vs | instances | median diff (pp) | wins/ties/losses | p | p (Holm) | verdict |",
+        "| setting | vs | instances | median diff (pp) | wins/ties/losses | p | p (Holm) "
+        "| verdict |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for _, r in tests.iterrows():

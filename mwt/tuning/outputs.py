@@ -107,6 +107,15 @@ def _plots(study: optuna.Study, folder: Path) -> list[Path]:
     return made
 
 
+def shown(path: Path | str) -> str:
+    """``path`` relative to the working directory when it is inside it (for reports)."""
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(p)
+
+
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.4g}" if math.isfinite(v) else ""
@@ -149,14 +158,14 @@ def write_report(setup: TuneSetup, study: optuna.Study, best: FrozenTrial, tuned
         "## Best trial\n",
         f"Trial {best.number}: mean gap {best.value:.6g} %, "
         + ", ".join(f"{k} = {_fmt(v)}" for k, v in best.params.items())
-        + f". Solver config: `{tuned}` (`mwt run solver=tuned/{setup.name} ...`).\n",
+        + f". Solver config: `{shown(tuned)}` (`mwt run solver=tuned/{setup.name} ...`).\n",
         "## Ten best complete trials\n",
         "\n".join(table) + "\n",
         "## Figures\n",
         *[f"![{p.stem}]({p.name})\n" for p in figures],
         "## More\n",
         f"- every trial: `trials.csv`; the runs of all trials: `mwt report {setup.name}` "
-        f"(records in `{setup.folder}/runs/`, `mwt.load_runs({setup.name!r})`)",
+        f"(records in `{shown(setup.folder)}/runs/`, `mwt.load_runs({setup.name!r})`)",
         f"- the study in optuna-dashboard (`pip install optuna-dashboard`): "
         f"`{setup.storage.dashboard()}`",
         f"- held-out validation: `mwt validate-tuning +tune=<config> name={setup.name}` "

@@ -72,10 +72,17 @@ class StorageTarget:
         return make_url(self.url).render_as_string(hide_password=True)
 
     def dashboard(self) -> str:
-        """The command that opens the study in optuna-dashboard."""
-        if self.kind == "journal":
-            return f"optuna-dashboard {self.url}"
-        return f"optuna-dashboard {self.shown()}"
+        """The command that opens the study in optuna-dashboard (run where mwt runs)."""
+        file = self.file
+        if file is None:
+            return f"optuna-dashboard {self.shown()}"
+        with contextlib.suppress(ValueError):  # a file outside the working folder
+            file = file.resolve().relative_to(Path.cwd().resolve())
+        return (
+            f"optuna-dashboard {file}"
+            if self.kind == "journal"
+            else (f"optuna-dashboard sqlite:///{file}")
+        )
 
 
 def resolve(conf: Any, base: Path, name: str) -> StorageTarget:

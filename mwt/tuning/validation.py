@@ -44,12 +44,26 @@ TUNED = "tuned"
 class ValidationResult:
     name: str
     table: pd.DataFrame
+    #: tuned vs each other setting over the instances (per-instance mean gaps)
     tests: pd.DataFrame
+    #: tuned vs each other setting per instance, paired by seed
+    per_instance: pd.DataFrame = field(default_factory=pd.DataFrame)
     outputs: list[Path] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
         return True
+
+    def count(self, other: str) -> str:
+        """``"better on a, worse on b of n instances"`` (tuned vs ``other``, per instance)."""
+        if self.per_instance.empty:
+            return "no per-instance tests"
+        rows = self.per_instance[self.per_instance["baseline"] == other]
+        v = rows["verdict"]
+        return (
+            f"significantly better on {int((v == 'better').sum())}, worse on "
+            f"{int((v == 'worse').sum())} of {len(rows)} instances"
+        )
 
     def text(self) -> str:
         lines = [f"validation of {self.name} on held-out instances (mean gap % per setting):"]
@@ -60,9 +74,9 @@ class ValidationResult:
             )
         for _, r in self.tests.iterrows():
             lines.append(
-                f"  {r['setting']} vs {r['vs']}: {r['verdict']} (Wilcoxon over {r['blocks']} "
+                f"  {r['setting']} vs {r['vs']}: {r['verdict']} (Wilcoxon over {r['instances']} "
                 f"instances, Holm p = {r['p_holm']:.3g}; wins/ties/losses "
-                f"{r['wins']}/{r['ties']}/{r['losses']})"
+                f"{r['wins']}/{r['ties']}/{r['losses']}); per instance: {self.count(r['vs'])}"
             )
         lines += [f"wrote {p}" for p in self.outputs]
         return "\n".join(lines)
@@ -162,7 +176,7 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
     from mwt.store import load_runs
     from mwt.tuning.outputs import reports_dir
     from mwt.tuning.racing import cache_path
-    from mwt.tuning.stats import paired_comparison
+    from mwt.tuning.stats import across_instances, paired_comparison
 
     settings = _settings(setup, _best_params(setup, study))
     cfg = _study(setup, settings)
@@ -193,11 +207,11 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
                 w = float(df.at[key, "best_weight"])
                 gap = 100.0 * (w - refs[sha]) / refs[sha]
                 long.append(
-                    {"setting": label, "instance": instances[sha].id, "seed": seed, "gap": gap}
+                    {"setting": label, "instance_id": instances[sha].id, "seed": seed, "gap": gap}
                 )
     runs = pd.DataFrame(long)
     per_instance = runs.pivot_table(
-        index="instance", columns="setting", values="gap", aggfunc="mean"
+        index="instance_id", columns="setting", values="gap", aggfunc="mean"
     )
     table = (
         runs.groupby("setting", sort=False)["gap"]
@@ -205,16 +219,30 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
         .reset_index()
     )
     tuned_label = labels[next(iter(groups.values()))]
-    tests = paired_comparison(per_instance[list(labels.values())], tuned_label)
+    tests = across_instances(per_instance[list(labels.values())], tuned_label)
+    paired = [
+        paired_comparison(
+            runs[runs["setting"].isin([tuned_label, other])],
+            baseline=other,
+            value="gap",
+            by=("instance_id",),
+        )
+        for other in labels.values()
+        if other != tuned_label
+    ]
+    seeds = pd.concat(paired, ignore_index=True) if paired else pd.DataFrame()
     folder = reports_dir(setup)
     folder.mkdir(parents=True, exist_ok=True)
     per_instance.to_csv(folder / "validation.csv")
-    outputs = [
+    seeds.to_csv(folder / "validation_per_instance.csv", index=False)
+    result = ValidationResult(setup.name, table, tests, seeds)
+    result.outputs = [
         folder / "validation.csv",
-        _write_md(setup, cfg, settings, labels, table, tests, folder),
+        folder / "validation_per_instance.csv",
+        _write_md(setup, cfg, settings, labels, result, folder),
+        _boxplot(runs, folder / "validation_boxplot.png"),
     ]
-    outputs.append(_boxplot(runs, folder / "validation_boxplot.png"))
-    return ValidationResult(setup.name, table, tests, outputs)
+    return result
 
 
 def _boxplot(runs: pd.DataFrame, path: Path) -> Path:
@@ -239,8 +267,7 @@ def _write_md(
     cfg: DictConfig,
     settings: Mapping[str, Mapping[str, Any]],
     labels: Mapping[str, str],
-    table: pd.DataFrame,
-    tests: pd.DataFrame,
+    result: ValidationResult,
     folder: Path,
 ) -> Path:
     from mwt.atomic import atomic_write_text
@@ -264,24 +291,26 @@ def _write_md(
     lines += ["\n## Gap to the certified optimum (%), all runs\n"]
     lines.append("| setting | runs | mean | median | std | best |")
     lines.append("|---|---|---|---|---|---|")
-    for _, r in table.iterrows():
+    for _, r in result.table.iterrows():
         lines.append(
             f"| {r['setting']} | {r['runs']} | {r['mean_gap_pct']:.4f} | {r['median_gap_pct']:.4f} "
             f"| {r['std']:.4f} | {r['best']:.4f} |"
         )
     lines += [
-        "\n## Paired tests over the instances (mean gap per instance)\n",
-        "Wilcoxon signed-rank, two-sided, Holm-corrected; wins = instances where the "
-        "first setting's mean gap is lower.\n",
+        "\n## Paired tests\n",
+        "Over the instances: Wilcoxon signed-rank on the per-instance mean gaps, two-sided, "
+        "Holm-corrected over the comparisons; wins = instances where the first setting's "
+        "mean gap is lower. Per instance: Wilcoxon over the seeds (paired by seed), "
+        "Holm-corrected over the instances (`validation_per_instance.csv`).\n",
         "| setting | vs | instances | median diff (pp) | wins/ties/losses | p | p (Holm) "
-        "| verdict |",
-        "|---|---|---|---|---|---|---|---|",
+        "| verdict | per instance |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
-    for _, r in tests.iterrows():
+    for _, r in result.tests.iterrows():
         lines.append(
-            f"| {r['setting']} | {r['vs']} | {r['blocks']} | {r['median_diff']:.4f} | "
+            f"| {r['setting']} | {r['vs']} | {r['instances']} | {r['median_diff']:.4f} | "
             f"{r['wins']}/{r['ties']}/{r['losses']} | {r['p']:.3g} | {r['p_holm']:.3g} | "
-            f"{r['verdict']} |"
+            f"{r['verdict']} | {result.count(r['vs'])} |"
         )
     lines += ["", "![gap per run](validation_boxplot.png)", ""]
     path = folder / "validation.md"

@@ -232,33 +232,17 @@ def test_every_sampler_runs_a_study(tmp_path, sampler):
     assert len({repr(sorted(t.params.items())) for t in trials}) == 3
 
 
-def test_holm_and_the_paired_tests_of_the_validation():
+def test_the_test_over_instances_of_the_validation():
     import numpy as np
     import pandas as pd
 
-    from mwt.tuning.stats import across_instances, holm, paired_comparison
+    from mwt.tuning.stats import across_instances
 
-    assert np.allclose(holm([0.01, 0.04, 0.03]), [0.03, 0.06, 0.06])
     rng = np.random.default_rng(0)
     base = rng.uniform(1, 2, size=12)
-    table = pd.DataFrame(
-        {"tuned": base - 0.5, "paper": base, "same": base + rng.normal(0, 1e-3, 12)}
-    )
+    table = pd.DataFrame({"tuned": base - 0.5, "paper": base, "worse": base + 0.5})
     tests = across_instances(table, "tuned").set_index("vs")
     assert tests.loc["paper", "verdict"] == "better" and tests.loc["paper", "wins"] == 12
-    assert tests.loc["paper", "p_holm"] < 0.01
-    runs = pd.DataFrame(
-        [
-            {
-                "instance_id": i,
-                "seed": s,
-                "setting": name,
-                "gap": g + (0.3 if name == "paper" else 0),
-            }
-            for i in range(2)
-            for s, g in enumerate(rng.uniform(0, 0.1, size=20))
-            for name in ("tuned", "paper")
-        ]
-    )
-    per = paired_comparison(runs, baseline="paper", value="gap", by=("instance_id",))
-    assert list(per["verdict"]) == ["better", "better"] and (per["pairs"] == 20).all()
+    assert tests.loc["paper", "p_holm"] < 0.01 and tests.loc["worse", "median_diff"] == -1.0
+    same = across_instances(pd.DataFrame({"tuned": base, "paper": base}), "tuned")
+    assert same.loc[0, "verdict"] == "no significant difference" and same.loc[0, "ties"] == 12

@@ -1,100 +1,32 @@
-"""Paired tests of the held-out validation.
+"""The test over instances of the held-out validation.
 
-- :func:`paired_comparison`: per instance, each setting against a baseline on
-  the same seeds (Wilcoxon signed-rank), Holm-corrected over the family.
-  TEMPORARY: the analysis stage is adding ``mwt.analysis.stats.paired_comparison``
-  (issue 11) with this signature (a superset of these columns); once it is on
-  main, import it instead and delete this one.
-- :func:`across_instances`: one setting against others over the instances
-  (blocks = instances, values = the per-instance mean), Wilcoxon signed-rank,
-  Holm-corrected over the comparisons.
-
-Values are minimised: "better" means smaller.
+Per instance (paired by seed) the validation uses the analysis stage's
+:func:`mwt.analysis.stats.paired_comparison`, and the Friedman test over the
+settings its :func:`mwt.analysis.stats.friedman_test`. What the analysis
+stage has no call for is :func:`across_instances`: one setting (the tuned one)
+against each other over the instances, with Holm's correction over those
+comparisons. Values are minimised: "better" means smaller.
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 import pandas as pd
 from scipy import stats
 
-
-def holm(p: Sequence[float]) -> np.ndarray:
-    """Holm-adjusted p-values (step-down, monotone, capped at 1)."""
-    p = np.asarray(p, dtype=float)
-    order = np.argsort(p)
-    adjusted = np.empty(len(p))
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(p) - rank) * p[i]))
-        adjusted[i] = running
-    return adjusted
+from mwt.analysis.stats import holm
 
 
-def _wilcoxon(d: np.ndarray) -> tuple[float, float]:
+def _wilcoxon(d: np.ndarray) -> float:
     if len(d) == 0 or np.all(d == 0):
-        return 0.0, 1.0
-    res = stats.wilcoxon(d, zero_method="zsplit")
-    return float(res.statistic), float(res.pvalue)
+        return 1.0
+    return float(stats.wilcoxon(d, zero_method="zsplit").pvalue)
 
 
 def _verdict(p_holm: float, median_diff: float, alpha: float) -> str:
     if not p_holm < alpha or median_diff == 0:
         return "no significant difference"
     return "better" if median_diff < 0 else "worse"
-
-
-def paired_comparison(
-    df: pd.DataFrame,
-    *,
-    baseline: str,
-    value: str = "best_weight",
-    by: Sequence[str] = ("instance_id", "weight"),
-    setting: str = "setting",
-    alpha: float = 0.05,
-) -> pd.DataFrame:
-    """Each setting against ``baseline`` (a label of the ``setting`` column), per
-    group ``by`` (an instance under one weight), paired by seed.
-
-    Returns one row per (group, other setting): ``setting``, ``baseline``,
-    ``pairs``, ``test``, ``statistic``, ``p``, ``p_holm`` (Holm over all rows),
-    ``median_diff`` (setting - baseline over the paired seeds) and ``verdict``
-    (``better``, ``worse``, ``no significant difference``).
-    """
-    rows: list[dict[str, Any]] = []
-    for key, group in df.groupby(list(by), sort=False):
-        key = key if isinstance(key, tuple) else (key,)
-        base = group[group[setting] == baseline].groupby("seed")[value].first()
-        if base.empty:
-            continue
-        for label, sub in group[group[setting] != baseline].groupby(setting, sort=False):
-            x = sub.groupby("seed")[value].first()
-            common = x.index.intersection(base.index)
-            d = x.loc[common].to_numpy(float) - base.loc[common].to_numpy(float)
-            stat, p = _wilcoxon(d)
-            rows.append(
-                {
-                    **dict(zip(by, key, strict=True)),
-                    "setting": label,
-                    "baseline": baseline,
-                    "pairs": len(d),
-                    "test": "wilcoxon",
-                    "statistic": stat,
-                    "p": p,
-                    "median_diff": float(np.median(d)) if len(d) else float("nan"),
-                }
-            )
-    out = pd.DataFrame(rows)
-    if out.empty:
-        return out
-    out["p_holm"] = holm(out["p"].to_numpy())
-    out["verdict"] = [
-        _verdict(ph, md, alpha) for ph, md in zip(out["p_holm"], out["median_diff"], strict=True)
-    ]
-    return out
 
 
 def across_instances(table: pd.DataFrame, setting: str, alpha: float = 0.05) -> pd.DataFrame:
@@ -110,7 +42,7 @@ def across_instances(table: pd.DataFrame, setting: str, alpha: float = 0.05) -> 
     for other in [c for c in table.columns if c != setting]:
         pair = table[[setting, other]].dropna()
         d = (pair[setting] - pair[other]).to_numpy(float)
-        _, p = _wilcoxon(d)
+        p = _wilcoxon(d)
         rows.append(
             {
                 "setting": setting,

@@ -48,6 +48,8 @@ class ValidationResult:
     tests: pd.DataFrame
     #: tuned vs each other setting per instance, paired by seed
     per_instance: pd.DataFrame = field(default_factory=pd.DataFrame)
+    #: the Friedman test over all settings (or why there is none)
+    friedman: str = ""
     outputs: list[Path] = field(default_factory=list)
 
     @property
@@ -172,11 +174,12 @@ def _best_params(setup: TuneSetup, study: optuna.Study | None) -> dict[str, Any]
 
 def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> ValidationResult:
     """Run and analyse the held-out comparison; writes ``reports/<name>/validation.*``."""
+    from mwt.analysis.stats import paired_comparison
     from mwt.optima import optimum
     from mwt.store import load_runs
     from mwt.tuning.outputs import reports_dir
     from mwt.tuning.racing import cache_path
-    from mwt.tuning.stats import across_instances, paired_comparison
+    from mwt.tuning.stats import across_instances
 
     settings = _settings(setup, _best_params(setup, study))
     cfg = _study(setup, settings)
@@ -207,7 +210,13 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
                 w = float(df.at[key, "best_weight"])
                 gap = 100.0 * (w - refs[sha]) / refs[sha]
                 long.append(
-                    {"setting": label, "instance_id": instances[sha].id, "seed": seed, "gap": gap}
+                    {
+                        "setting": label,
+                        "solver": setup.solver.name,
+                        "instance_id": instances[sha].id,
+                        "seed": seed,
+                        "gap": gap,
+                    }
                 )
     runs = pd.DataFrame(long)
     per_instance = runs.pivot_table(
@@ -231,11 +240,12 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
         if other != tuned_label
     ]
     seeds = pd.concat(paired, ignore_index=True) if paired else pd.DataFrame()
+    friedman = _friedman(per_instance[list(labels.values())])
     folder = reports_dir(setup)
     folder.mkdir(parents=True, exist_ok=True)
     per_instance.to_csv(folder / "validation.csv")
     seeds.to_csv(folder / "validation_per_instance.csv", index=False)
-    result = ValidationResult(setup.name, table, tests, seeds)
+    result = ValidationResult(setup.name, table, tests, seeds, friedman=friedman)
     result.outputs = [
         folder / "validation.csv",
         folder / "validation_per_instance.csv",
@@ -243,6 +253,21 @@ def validate_tuning(setup: TuneSetup, study: optuna.Study | None = None) -> Vali
         _boxplot(runs, folder / "validation_boxplot.png"),
     ]
     return result
+
+
+def _friedman(per_instance: pd.DataFrame) -> str:
+    """The analysis stage's Friedman test over the settings, blocks = instances."""
+    from mwt.analysis.stats import friedman_test
+
+    long = per_instance.reset_index().melt(
+        id_vars="instance_id", var_name="setting", value_name="mean_gap"
+    )
+    try:
+        res = friedman_test(long, value="mean_gap", blocks=("instance_id",))
+    except ValueError as e:
+        return f"no Friedman test: {e}"
+    groups = ", ".join(f"{g.setting} ({g.group})" for g in res.groups.itertuples())
+    return f"{res.text()} Mean-rank groups ({res.posthoc}): {groups}."
 
 
 def _boxplot(runs: pd.DataFrame, path: Path) -> Path:
@@ -298,6 +323,7 @@ def _write_md(
         )
     lines += [
         "\n## Paired tests\n",
+        f"All settings: {result.friedman}\n",
         "Over the instances: Wilcoxon signed-rank on the per-instance mean gaps, two-sided, "
         "Holm-corrected over the comparisons; wins = instances where the first setting's "
         "mean gap is lower. Per instance: Wilcoxon over the seeds (paired by seed), "

@@ -124,7 +124,7 @@ class TuneSetup:
             typed = self.solver.param_spec(k).type
             values[k] = float(v) if typed is float and type(v) is int else v
         try:
-            return dataclasses.asdict(spec.make_params(**values))
+            return _run_params(spec, values, self.weight)
         except (ValueError, TypeError) as e:
             raise PlanError(f"solver {spec.name}: {e}") from None
 
@@ -168,6 +168,24 @@ class TuneSetup:
             "weight": self.weight,
             "reference": self.reference,
         }
+
+
+def _run_params(spec: Any, values: dict[str, Any], weight: str) -> dict[str, Any]:
+    """A run's resolved parameters as the planner makes them (its key and record).
+
+    TEMPORARY bridge to contract 3 (issue 10): the declared solvers take the
+    run's weight in ``make_params`` and resolve through ``run_params`` (which
+    leaves out parameters declared ``key_omit_default``); today's take
+    neither. Once contract 3 is on main this is
+    ``spec.run_params(spec.make_params(weight=weight, **values))``.
+    """
+    import inspect
+
+    takes_weight = "weight" in inspect.signature(spec.make_params).parameters
+    params = spec.make_params(**values, **({"weight": weight} if takes_weight else {}))
+    if hasattr(spec, "run_params"):
+        return dict(spec.run_params(params))
+    return dataclasses.asdict(params)
 
 
 def racing_order(per_instance: list[list[Run]]) -> list[tuple[Instance, int | None]]:

@@ -246,3 +246,23 @@ def test_the_test_over_instances_of_the_validation():
     assert tests.loc["paper", "p_holm"] < 0.01 and tests.loc["worse", "median_diff"] == -1.0
     same = across_instances(pd.DataFrame({"tuned": base, "paper": base}), "tuned")
     assert same.loc[0, "verdict"] == "no significant difference" and same.loc[0, "ties"] == 12
+
+
+def test_an_invalid_combination_fails_its_trial_and_the_study_goes_on(tmp_path):
+    over = [
+        "+tune=ga_smoke",
+        "name=tune_test",
+        "instance.ids=[LD40-1]",
+        "budget.generations=10",
+        "budget.popsize=4",  # tournament_size 8 > popsize: a relation the space cannot see
+        "enqueue=[{selection:tournament,tournament_size:8}]",
+        "pruner.name=none",
+        "n_trials=2",
+        "progress=false",
+        "outputs.plots=false",
+    ]
+    summary = run_tuning(compose_tune(tmp_path, over))
+    study = load_study(tmp_path, over)
+    assert summary.ok and states(study) == {"FAIL": 1, "COMPLETE": 2}
+    failed = study.trials[0]
+    assert failed.state == TrialState.FAIL and "tournament_size" in failed.user_attrs["error"]

@@ -26,7 +26,7 @@ from mwt.tuning.racing import references
 from mwt.tuning.setup import TuneSetup, prepare
 from mwt.tuning.space import TuneConfigError
 from mwt.tuning.storage import TrialLock, open_storage
-from mwt.tuning.worker import WorkerReport, counts, quiet_optuna, run_worker
+from mwt.tuning.worker import WorkerError, WorkerReport, counts, quiet_optuna, run_worker
 
 #: study user attributes written by mwt
 CONFIG_ATTR = "mwt:config"
@@ -63,7 +63,7 @@ class TuneSummary:
         lines = [
             f"study {self.name}: {self.complete + self.pruned} of {self.n_trials} trials finished "
             f"({self.complete} complete, {self.pruned} pruned; {self.failed} failed), "
-            f"{self.ran} run by this launch in {self.seconds:.1f} s",
+            f"{self.ran} of them during this launch ({self.seconds:.1f} s)",
             f"storage: {self.storage}   (open it: {self.dashboard})",
         ]
         if self.best_trial is not None:
@@ -239,7 +239,10 @@ def run_tuning(cfg: DictConfig | Mapping[str, Any]) -> TuneSummary:
         bar = _Bar(setup, before.finished)
         try:
             if setup.n_workers == 1:
-                reports.append(run_worker(setup, refs, setup.worker, on_trial=bar.update))
+                try:
+                    reports.append(run_worker(setup, refs, setup.worker, on_trial=bar.update))
+                except WorkerError as e:
+                    summary.worker_errors.append(str(e))
             else:
                 summary.worker_errors, reports = _run_processes(setup, study, bar)
         finally:

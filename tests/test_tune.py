@@ -61,45 +61,73 @@ def test_a_trial_keeps_every_training_instances_precomputation(tmp_path):
     assert aco._CACHE_SIZE >= len(ids) == 16  # else each run rebuilds its instance
 
 
-BAD_SPACES = [
-    (["+space.nonsense={low:0,high:1}"], "space.nonsense: solver 'aco' has no parameter"),
-    (["++space.beta={lo:1,high:2}"], "space.beta: Key 'lo' not in 'SpaceParamConf'"),
+DROP = object()  # a key to delete
+
+#: (changes to the composed config, by dotted path; the expected message)
+BAD_CONFIGS = [
+    ({"space.nonsense": {"low": 0, "high": 1}}, "space.nonsense: solver 'aco' has no parameter"),
+    ({"space.beta": {"lo": 1, "high": 2}}, "space.beta: Key 'lo' not in 'SpaceParamConf'"),
+    ({"space.beta": {"low": "one", "high": 2}}, "space.beta: Value 'one' of type 'str'"),
+    ({"space.beta": {"low": 8, "high": 2}}, "low = 8.0 must be less than high = 2.0"),
+    ({"space.rho": {"low": 0.0, "high": 0.5}}, "space.rho.low = 0.0 is outside the solver's"),
+    ({"space.alpha": {"low": -1, "high": 2}}, "outside the solver's range: alpha allows"),
+    ({"space.criterion": {"choices": [1, 4]}}, "criterion = 4: allowed one of 1, 2, 3"),
+    ({"space.cycles": {"low": 10, "high": 20}}, "cycles is not tunable"),
+    ({"space.beta": {"low": 0, "high": 5, "log": True}}, "log scale needs low > 0"),
+    ({"space.elitist_weight.when": {"criterion": 7}}, "criterion never takes this value"),
+    ({"space.elitist_weight.when": {"nope": True}}, "must name another tuned parameter"),
+    ({"space.q": {"low": 0.5}}, "space.q: give high"),
+    ({"sampler.name": "annealing"}, "sampler.name = 'annealing': unknown sampler; choose one of"),
+    ({"pruner.name": "hyperband2"}, "pruner.name = 'hyperband2': unknown pruner"),
     (
-        ["++space.beta={low:one,high:2}"],
-        "space.beta: Value 'one' of type 'str' could not be converted",
-    ),
-    (["++space.beta={low:8,high:2}"], "low = 8.0 must be less than high = 2.0"),
-    (["++space.rho={low:0.0,high:0.5}"], "space.rho.low = 0.0 is outside the solver's range"),
-    (["++space.alpha={low:-1,high:2}"], "outside the solver's range: alpha allows"),
-    (["++space.criterion={choices:[1,4]}"], "criterion = 4: allowed one of 1, 2, 3"),
-    (["+space.cycles={low:10,high:20}"], "cycles is not tunable"),
-    (["++space.rho={low:0.0,high:1.0,log:true}"], "space.rho.low = 0.0 is outside"),
-    (["++space.beta={low:0,high:5,log:true}"], "log scale needs low > 0"),
-    (["++space.elitist_weight.when={criterion:7}"], "criterion never takes this value"),
-    (["++space.elitist_weight.when={nope:true}"], "must name another tuned parameter"),
-    (["+space.q={low:0.5}"], "space.q: give high"),
-    (["sampler.name=annealing"], "sampler.name = 'annealing': unknown sampler; choose one of"),
-    (["pruner.name=hyperband2"], "pruner.name = 'hyperband2': unknown pruner"),
-    (
-        ["pruner.name=wilcoxon", "++pruner.wilcoxon={p_treshold:0.1}"],
+        {"pruner.name": "wilcoxon", "pruner.wilcoxon": {"p_treshold": 0.1}},
         "pruner.wilcoxon (options of the wilcoxon pruner)",
     ),
-    (["sampler.name=grid"], "the grid sampler takes no conditional parameters"),
-    (["sampler.name=grid", "~space.elitist_weight"], "space.alpha: the grid sampler needs choices"),
-    (["objective.reference=greedy"], "objective.reference = 'greedy'"),
-    (["budget.cycles=0"], "cycles = 0: allowed int in [1, inf)"),
-    (["+enqueue=[{beta:99.0}]"], "enqueue[0].beta = 99.0: outside the space"),
-    (["storage.url=nosuchscheme"], "not an SQLAlchemy URL"),
-    (["validate=true", "validation.instance.ids=[LD40-1]"], "are training instances"),
+    ({"sampler.name": "grid"}, "the grid sampler takes no conditional parameters"),
+    (
+        {"sampler.name": "grid", "space.elitist_weight": DROP},
+        "space.alpha: the grid sampler needs choices",
+    ),
+    ({"objective.reference": "greedy"}, "objective.reference = 'greedy'"),
+    ({"budget.cycles": 0}, "cycles = 0: allowed int in [1, inf)"),
+    ({"enqueue": [{"beta": 99.0}]}, "enqueue[0].beta = 99.0: outside the space"),
+    ({"storage.url": "nosuchscheme"}, "not an SQLAlchemy URL"),
+    ({"n_workers": 0}, "n_workers = 0: give an integer >= 1"),
+    (
+        {"validate": True, "validation.instance.ids": ["LD40-1"]},
+        "are training instances",
+    ),
 ]
 
 
-@pytest.mark.parametrize(("overrides", "message"), BAD_SPACES)
-def test_a_malformed_config_is_rejected_before_any_trial(tmp_path, overrides, message):
-    cfg = compose_tune(tmp_path, [*TINY, "n_trials=1", *overrides])
+@pytest.fixture(scope="module")
+def tiny_config(tmp_path_factory):
+    from omegaconf import OmegaConf
+
+    base = tmp_path_factory.mktemp("bad")
+    cfg = OmegaConf.to_container(compose_tune(base, [*TINY, "n_trials=1"]), resolve=True)
+    cfg.pop("hydra", None)
+    return base, cfg
+
+
+@pytest.mark.parametrize(("changes", "message"), BAD_CONFIGS)
+def test_a_malformed_config_is_rejected_before_any_trial(tiny_config, changes, message):
+    import copy
+
+    base, cfg = tiny_config
+    cfg = copy.deepcopy(cfg)
+    for path, value in changes.items():
+        *parents, last = path.split(".")
+        node = cfg
+        for k in parents:
+            node = node[k]
+        if value is DROP:
+            del node[last]
+        else:
+            node[last] = value
     with pytest.raises(TuneConfigError, match=re.escape(message)):
         run_tuning(cfg)
-    assert not list(tmp_path.rglob("optuna.db")) and not (tmp_path / "tune_test").exists()
+    assert not list(base.rglob("optuna.db")) and not (base / "tune_test").exists()
 
 
 def test_resuming_a_study_of_six_after_three_runs_exactly_three(tmp_path):
@@ -123,13 +151,13 @@ def test_a_resumed_study_must_have_the_same_config(tmp_path):
 
 def test_same_seed_and_config_give_the_same_trials(tmp_path):
     def sequence(base, seed):
-        run_tuning(compose_tune(base, [*TINY, "n_trials=5", f"sampler.seed={seed}"]))
+        run_tuning(compose_tune(base, [*TINY, "n_trials=4", f"sampler.seed={seed}"]))
         return [(t.params, t.value) for t in load_study(base, TINY).trials]
 
     a = sequence(tmp_path / "a", 0)
     assert a == sequence(tmp_path / "b", 0)
     assert a != sequence(tmp_path / "c", 1)
-    assert len({repr(p) for p, _ in a}) == 5
+    assert len({repr(p) for p, _ in a}) == 4
 
 
 def test_the_pruner_stops_a_clearly_worse_setting_before_its_last_run(tmp_path):

@@ -116,6 +116,11 @@ def shown(path: Path | str) -> str:
         return str(p)
 
 
+def _tune_args(setup: TuneSetup) -> str:
+    shipped = CONF_DIR / "tune" / f"{setup.name}.yaml"
+    return f"+tune={setup.name}" if shipped.exists() else f"+tune=<config> name={setup.name}"
+
+
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.4g}" if math.isfinite(v) else ""
@@ -168,8 +173,8 @@ def write_report(setup: TuneSetup, study: optuna.Study, best: FrozenTrial, tuned
         f"(records in `{shown(setup.folder)}/runs/`, `mwt.load_runs({setup.name!r})`)",
         f"- the study in optuna-dashboard (`pip install optuna-dashboard`): "
         f"`{setup.storage.dashboard()}`",
-        f"- held-out validation: `mwt validate-tuning +tune=<config> name={setup.name}` "
-        "(writes `validation.md` here)\n",
+        f"- held-out validation: `mwt validate-tuning {_tune_args(setup)}` "
+        "(the tuning's config and overrides; writes `validation.md` here)\n",
     ]
     path = folder / "tuning.md"
     atomic_write_text(path, "\n".join(text))

@@ -12,6 +12,7 @@ import numpy as np
 
 from mwt import _core
 from mwt.arrays import as_points
+from mwt.messages import shown
 from mwt.result import Result
 from mwt.validation import validate
 
@@ -71,6 +72,7 @@ class SolverSpec:
         pts = as_points(points_or_instance)
         _core.check_points(pts)
         p = self.make_params(**params)
+        seed = check_seed(seed)
         if self.stochastic and seed is None:
             seed = 0
         if not self.stochastic:
@@ -94,6 +96,18 @@ class SolverSpec:
             evaluations=int(out.get("evaluations", 1)),
             info=out.get("info", {}),
         )
+
+
+def check_seed(seed: Any) -> int | None:
+    """``seed`` as an int in [0, 2**64), or None; anything else (1.5, "3", -1) is refused,
+    so the seed a record shows is the seed that ran."""
+    if seed is None:
+        return None
+    if isinstance(seed, np.integer):
+        seed = int(seed)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be an integer in [0, 2**64) or None, got {shown(seed)}")
+    return seed
 
 
 SOLVERS: dict[str, SolverSpec] = {}

@@ -10,6 +10,8 @@
     mwt draw FILE [--solver NAME | --edges EDGES] [--highlight EDGES] --out PNG
     mwt validate FILE --edges EDGES
     mwt run ...    (the experiment runner, mwt.runner.app)
+    mwt tune +tune=NAME ...   (Optuna tuning studies, mwt.tuning.app)
+    mwt validate-tuning +tune=NAME ...   (tuned vs papers vs defaults on held-out instances)
     mwt report NAME [--base DIR] [--out DIR] [--where EXPR]   (tables, statistics, figures)
     mwt export NAME --format parquet|csv|iohprofiler [--edges] [--out DIR]
 
@@ -43,6 +45,8 @@ EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, as a shell reports a command kille
 
 FORWARDED = {
     "run": ("mwt.runner.app", "the experiment runner"),
+    "tune": ("mwt.tuning.app", "the Optuna tuner"),
+    "validate-tuning": ("mwt.tuning.validate_app", "the held-out validation of a tuning study"),
 }
 
 

@@ -8,6 +8,10 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+#: Largest accepted |coordinate|, 2^201 (crates/mwt-core/src/points.rs).
+COORD_MAX: float
+#: Smallest accepted nonzero |coordinate|, 2^-142.
+COORD_MIN: float
 
 def check_points(points: npt.NDArray[np.float64]) -> None: ...
 def convex_hull(points: npt.NDArray[np.float64]) -> list[int]: ...
@@ -25,30 +29,20 @@ def ga_solve(
     points: npt.NDArray[np.float64],
     weight: str,
     seed: int,
-    *,
-    popsize: int,
-    generations: int,
-    c1: float,
-    c2: float,
-    pc: float,
-    pm: float,
-    eps: float | None,
-    init: str,
-    init_flips: int | None,
-    selection: str,
-    tournament_size: int,
-    mutation: str,
-    local_search: str,
-    time_limit: float | None,
-    target_weight: float | None,
+    params: dict[str, Any],
     progress: Callable[[int, int, float], object] | None = None,
-    progress_interval: float = 0.1,
 ) -> dict[str, Any]: ...
 
 class AcoInstance:
-    """ACO precomputation of one point set (RNG start, candidates, conflicts)."""
+    """ACO precomputation of one point set (start edges, candidates, conflicts)."""
 
-    def __init__(self, points: npt.NDArray[np.float64], candidates: str = "all") -> None: ...
+    def __init__(
+        self,
+        points: npt.NDArray[np.float64],
+        candidates: str,
+        start: str,
+        weight: str | None = None,
+    ) -> None: ...
     @property
     def n(self) -> int: ...
     @property
@@ -56,31 +50,16 @@ class AcoInstance:
     @property
     def n_start_edges(self) -> int: ...
     @property
+    def start_edges(self) -> npt.NDArray[np.int32]: ...
+    @property
     def nbytes(self) -> int: ...
-    def construct_ants(self, reps: int, criterion: int = 1, seed: int = 0) -> None: ...
+    def construct_ants(self, reps: int, criterion: int, seed: int) -> None: ...
     def run(
         self,
         weight: str,
         seed: int,
-        *,
-        alpha: float,
-        beta: float,
-        rho: float,
-        elitist: bool,
-        elitist_weight: float,
-        criterion: int,
-        ants: int,
-        cycles: int,
-        tau0: float | None,
-        q: float,
-        heuristic: str,
-        local_search: str,
-        local_search_scope: str,
-        time_limit: float | None,
-        target_weight: float | None,
-        stagnation: int | None,
-        progress_every: int,
-        progress: Any = None,
+        params: dict[str, Any],
+        progress: Callable[[int, int, float], object] | None = None,
     ) -> dict[str, Any]: ...
 
 def crossing_table_bytes(n: int) -> int: ...

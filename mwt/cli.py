@@ -13,6 +13,8 @@
     mwt draw FILE [--solver NAME | --edges EDGES] [--highlight EDGES] --out PNG
     mwt validate FILE --edges EDGES
     mwt run ...    (the experiment runner, mwt.runner.app)
+    mwt tune +tune=NAME ...   (Optuna tuning studies, mwt.tuning.app)
+    mwt validate-tuning +tune=NAME ...   (tuned vs papers vs defaults on held-out instances)
     mwt report NAME [--base DIR] [--out DIR] [--where EXPR]   (tables, statistics, figures)
     mwt export NAME --format parquet|csv|iohprofiler [--edges] [--out DIR]
 
@@ -30,18 +32,24 @@ import importlib
 import json
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from mwt.store.files import StoreError
+
 EXIT_OK = 0
 EXIT_FAILURE = 1
 EXIT_BAD_INPUT = 2
+EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE, as a shell reports a command killed by it
 
 FORWARDED = {
     "run": ("mwt.runner.app", "the experiment runner"),
+    "tune": ("mwt.tuning.app", "the Optuna tuner"),
+    "validate-tuning": ("mwt.tuning.validate_app", "the held-out validation of a tuning study"),
 }
 
 
@@ -60,12 +68,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _forward(args_list[0], args_list[1:])
     parser = _parser()
     args = parser.parse_args(args_list)
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        return _run(args)
+
+
+def _show_warning(message: Warning | str, *args: Any, **kwargs: Any) -> None:
+    """A warning as one line (``mwt: warning: <path>: corrupt record ...``), no source line."""
+    print(f"mwt: warning: {message}", file=sys.stderr)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
-        return int(args.func(args))
+        code = int(args.func(args))
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        return _closed_pipe()
     except CliError as exc:
         return _fail(str(exc), exc.code)
-    except ValueError as exc:  # InstanceError, parameter and solver errors
+    except (ValueError, StoreError) as exc:  # InstanceError, parameters, solvers, studies
         return _fail(str(exc), EXIT_BAD_INPUT)
+    except IsADirectoryError as exc:  # an output path naming a folder: the user's path
+        return _fail(f"{exc.filename}: is a folder; give a file name", EXIT_BAD_INPUT)
     except OSError as exc:
         where = f"{exc.filename}: " if exc.filename else ""
         return _fail(f"{where}{exc.strerror or exc}", EXIT_FAILURE)
@@ -73,6 +98,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         if os.environ.get("MWT_DEBUG"):
             raise
         return _fail(f"internal error: {type(exc).__name__}: {exc} (MWT_DEBUG=1 for details)", 1)
+
+
+def _closed_pipe() -> int:
+    """The reader of stdout went away (``mwt instances list | head``): stop quietly.
+
+    stdout is pointed at /dev/null so that the interpreter's final flush does
+    not complain either; the status is the shell's for a SIGPIPE'd command.
+    """
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+    return EXIT_BROKEN_PIPE
 
 
 def _fail(message: str, code: int) -> int:
@@ -575,6 +612,9 @@ def _write_all(outputs: list[tuple[Path, bytes]]) -> None:
     """Write every output atomically; if one fails, remove the ones already written."""
     from mwt.atomic import atomic_write_bytes
 
+    for path, _ in outputs:
+        if path.is_dir():
+            raise CliError(f"{path}: is a folder; give a file name (e.g. {path / 'out'}.json)")
     written: list[Path] = []
     try:
         for path, data in outputs:

@@ -13,7 +13,7 @@ import pytest
 
 import mwt
 from mwt.instances import levcopoulos, load_collection
-from mwt.solvers.ga import GaParams
+from mwt.solvers import get_solver
 
 
 def _points(n: int, seed: int) -> np.ndarray:
@@ -47,9 +47,9 @@ def test_valid_result_and_trace(pts40: np.ndarray) -> None:
     assert np.all(t["population_mean"] >= best)
     assert t["evaluations"][0] == 20 and t["evaluations"][-1] == r.evaluations
     assert np.all(np.diff(t["evaluations"]) >= 0) and np.all(np.diff(t["seconds"]) >= 0)
-    # The core re-sums the best canonically: bitwise the facade's total; the
-    # trace holds the exact fixed-point weight converted to f64 (an ulp off).
-    assert r.weight == r.info["core_weight"]
+    # The trace holds the exact fixed-point weight converted to f64 (an ulp
+    # off the canonical sum; crates/mwt-core/tests/ga.rs checks the core's
+    # weight is bitwise the canonical total).
     assert abs(best[-1] - r.weight) <= 1e-13 * r.weight
     assert t["crossovers"][0] == 0 and t["crossovers"][1:].sum() > 0
     assert t["mutations"][1:].sum() > 0
@@ -112,11 +112,11 @@ def test_deterministic_per_seed(pts40: np.ndarray) -> None:
     ],
 )
 def test_bad_params_name_the_field(pts40: np.ndarray, field: str, value: object) -> None:
-    # The message starts with the field's name and states the allowed range.
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
+    # One format for every parameter: "<solver>: <name> = <value>: allowed <values>".
+    with pytest.raises(ValueError, match=rf"^ga: {field} = {value!r}: allowed "):
         mwt.solve(pts40, "ga", seed=0, **{field: value})
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
-        GaParams(**{field: value}).check()
+    with pytest.raises(ValueError, match=rf"^{field} = "):
+        get_solver("ga").make_params(**{field: value})
 
 
 def test_unknown_param(pts40: np.ndarray) -> None:

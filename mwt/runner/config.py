@@ -8,10 +8,11 @@ each generator's parameters become ``instance/<kind>_schema`` (``kind``, ``n``,
 ``list`` have their own (:class:`CollectionConf`, ...). Planning checks every
 instance config, also those inside ``parts`` and ``items``, against its kind's schema.
 The solver schemas are generated from the solver registry: each solver's
-parameter dataclass becomes ``solver/<name>_schema``, the base of
-``conf/solver/<name>.yaml``. A new solver therefore needs only its yaml file.
-Ranges are checked afterwards by each parameter dataclass's ``check()``
-(see :mod:`mwt.runner.plan`).
+parameter dataclass (derived from its declaration, :mod:`mwt.solvers.params`)
+becomes ``solver/<name>_schema``, the base of ``conf/solver/<name>.yaml``,
+which lists only what differs from the declared defaults (nothing, for the
+solvers shipped). Ranges are checked afterwards against the declaration
+(:meth:`mwt.solvers.SolverSpec.make_params`, called by :mod:`mwt.runner.plan`).
 """
 
 from __future__ import annotations

@@ -53,9 +53,17 @@ bench: setup ## benchmarks; writes bench-out/results.md
 	$(BIN)/python -m benches.run --out bench-out
 
 JOBS ?= 2
-reproduce-dorzan2012: setup ## the ACO paper's campaign (5,760 runs, resumable) + reports/dorzan2012/
+# The e-sweep comparison set: instances and seeds that every e value has.
+ELIT_SET := seed < 10 and instance_id in ['LD40-1', 'LD40-2', 'LD80-1', 'LD80-2']
+reproduce-dorzan2012: setup ## the ACO paper's campaign (5,760 runs + e sweep + Euclidean; resumable) + reports/dorzan2012*/
 	$(BIN)/mwt run +experiment=dorzan2012 -m hydra/launcher=local runner.shards=$(JOBS)
-	$(BIN)/mwt report dorzan2012
+	$(BIN)/mwt run +experiment=dorzan2012_elitist -m hydra/launcher=local runner.shards=$(JOBS)
+	$(BIN)/mwt run +experiment=dorzan2012_euclidean -m hydra/launcher=local runner.shards=$(JOBS)
+	$(BIN)/mwt report dorzan2012 --where "elitist_weight == 1"
+	for e in 1 5 25 100; do \
+	  $(BIN)/mwt report dorzan2012 --where "(elitist == False or elitist_weight == $$e) and $(ELIT_SET)" || exit 1; \
+	done
+	$(BIN)/mwt report dorzan2012_euclidean
 
 reproduce-qin1997: setup ## the GA paper's sweeps (resumable) + reports/qin1997/
 	$(BIN)/mwt run +experiment=qin1997 -m hydra/launcher=local runner.shards=$(JOBS)

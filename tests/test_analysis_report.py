@@ -185,7 +185,8 @@ def test_cli_errors_exit_2(tmp_path: Path) -> None:
 
 def test_report_does_not_touch_committed_files(study: tuple[Path, Path]) -> None:
     status = subprocess.run(
-        ["git", "status", "--porcelain", "instances", "reports"],
+        # Committed files only: a developer's own untracked reports are not the test's.
+        ["git", "status", "--porcelain", "--untracked-files=no", "instances", "reports"],
         capture_output=True,
         text=True,
         cwd=ROOT,

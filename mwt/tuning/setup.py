@@ -10,7 +10,6 @@ compared settings.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from collections import OrderedDict
 from collections.abc import Mapping
@@ -171,21 +170,10 @@ class TuneSetup:
 
 
 def _run_params(spec: Any, values: dict[str, Any], weight: str) -> dict[str, Any]:
-    """A run's resolved parameters as the planner makes them (its key and record).
-
-    TEMPORARY bridge to contract 3 (issue 10): the declared solvers take the
-    run's weight in ``make_params`` and resolve through ``run_params`` (which
-    leaves out parameters declared ``key_omit_default``); today's take
-    neither. Once contract 3 is on main this is
-    ``spec.run_params(spec.make_params(weight=weight, **values))``.
-    """
-    import inspect
-
-    takes_weight = "weight" in inspect.signature(spec.make_params).parameters
-    params = spec.make_params(**values, **({"weight": weight} if takes_weight else {}))
-    if hasattr(spec, "run_params"):
-        return dict(spec.run_params(params))
-    return dataclasses.asdict(params)
+    """A run's resolved parameters as the planner makes them (its key and record):
+    checked against the declaration, then without the parameters declared
+    ``key_omit_default`` that sit at their default."""
+    return dict(spec.run_params(spec.make_params(weight=weight, **values)))
 
 
 def racing_order(per_instance: list[list[Run]]) -> list[tuple[Instance, int | None]]:

@@ -59,12 +59,7 @@ def solver_params(name: str) -> SolverParams:
         spec = get_solver(name)
     except ValueError as e:
         raise TuneConfigError(f"solver.name: {e}") from None
-    if hasattr(spec, "param_specs"):
-        return spec  # type: ignore[return-value]
-    # TEMPORARY: until contract 3 (mwt/solvers/params.py) is on main.
-    from mwt.tuning._param_shim import shim
-
-    return shim(spec)
+    return spec  # type: ignore[return-value]
 
 
 def declared_range(p: ParamSpecLike) -> str:

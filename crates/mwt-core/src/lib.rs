@@ -35,6 +35,7 @@ pub mod rng_graph;
 // Solvers: one folder each.
 pub mod aco;
 pub mod exact;
+pub mod flip_search;
 pub mod ga;
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 mod aco;
 mod convert;
 mod exact;
+mod flip_search;
 mod ga;
 mod general_position;
 mod greedy;
@@ -73,6 +74,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate::validate, m)?)?;
     m.add_function(wrap_pyfunction!(greedy::greedy, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(flip_search::sa_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(flip_search::hc_solve, m)?)?;
     m.add_class::<aco::PyAcoInstance>()?;
     m.add_function(wrap_pyfunction!(aco::crossing_table_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(exact::exact_mwt, m)?)?;

@@ -45,6 +45,38 @@ def ga_solve(
     progress_interval: float = 0.1,
 ) -> dict[str, Any]: ...
 
+def sa_solve(
+    points: npt.NDArray[np.float64],
+    weight: str,
+    seed: int,
+    *,
+    start: str,
+    t0: float | None,
+    p0: float,
+    alpha: float,
+    sweeps: float,
+    t_final_ratio: float,
+    stagnation: int | None,
+    max_evaluations: int | None,
+    time_limit: float | None,
+    target_weight: float | None,
+    progress_every: int = 1,
+    progress: Callable[[int, int, float], object] | None = None,
+) -> dict[str, Any]: ...
+def hc_solve(
+    points: npt.NDArray[np.float64],
+    weight: str,
+    seed: int,
+    *,
+    start: str,
+    variant: str,
+    max_evaluations: int | None,
+    time_limit: float | None,
+    target_weight: float | None,
+    progress_every: int = 1,
+    progress: Callable[[int, int, float], object] | None = None,
+) -> dict[str, Any]: ...
+
 class AcoInstance:
     """ACO precomputation of one point set (RNG start, candidates, conflicts)."""
 

@@ -102,4 +102,4 @@ def get_solver(name: str) -> SolverSpec:
 
 def _load_builtin() -> None:
     # Import for the side effect of registration; each module registers itself.
-    from mwt.solvers import aco, baselines, exact, ga  # noqa: F401
+    from mwt.solvers import aco, baselines, exact, ga, hc, sa  # noqa: F401

@@ -59,7 +59,7 @@ pub struct AnnealingParams {
 impl Default for AnnealingParams {
     fn default() -> Self {
         AnnealingParams {
-            start: Start::Delaunay,
+            start: Start::Random,
             t0: None,
             p0: 0.5,
             alpha: 0.95,

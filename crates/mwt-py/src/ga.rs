@@ -5,7 +5,8 @@
 //! the exception propagates.
 
 use crate::convert::{edges_to_array, points_from_array, to_py_err};
-use mwt_core::ga::params::{GaParams, Init, LocalSearch, MutationMode, Selection};
+use mwt_core::ga::params::{GaParams, Init, MutationMode, Selection};
+use mwt_core::triangulation::flips::LocalSearch;
 use mwt_core::{MwtError, Weight};
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -97,6 +98,8 @@ pub fn ga_solve<'py>(
     trace.set_item("mean_fitness", t.mean_fitness.into_pyarray(py))?;
     trace.set_item("crossovers", t.crossovers.into_pyarray(py))?;
     trace.set_item("mutations", t.mutations.into_pyarray(py))?;
+    trace.set_item("evaluations", t.evaluations.into_pyarray(py))?;
+    trace.set_item("seconds", t.seconds.into_pyarray(py))?;
     let out = PyDict::new(py);
     out.set_item("edges", edges_to_array(py, &r.edges))?;
     out.set_item("weight", r.weight)?;

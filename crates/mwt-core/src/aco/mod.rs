@@ -18,19 +18,22 @@
 pub mod build_solution;
 pub mod candidates;
 pub mod completion;
+pub mod crossing;
 pub mod params;
 pub mod pheromone;
+pub mod rng_graph;
 pub mod select_point;
 
 use crate::error::MwtResult;
-use crate::local_search::flip_descent;
-use crate::points::{Edge, PointSet};
-use crate::weight::{total_weight, Neumaier, Weight};
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::{total_weight, Neumaier, Weight};
+use crate::triangulation::flips::flip_descent;
+use crate::triangulation::flips::LocalSearch;
 use build_solution::{
     build_solution, build_solution_into, AntSolution, AntState, BuildStats, Construction,
 };
-use candidates::CandidateGraph;
-pub use params::{AcoParams, CandidateMode, Criterion, Heuristic, LocalSearch, LocalSearchScope};
+use candidates::ConstructionGraph;
+pub use params::{AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope};
 use pheromone::{heuristic_values, update_trails, Pheromone};
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -43,9 +46,9 @@ pub const LOCAL_K: usize = 10;
 #[derive(Debug, Clone)]
 pub struct AcoInstance {
     ps: PointSet,
-    graph: CandidateGraph,
+    graph: ConstructionGraph,
     init: AntState,
-    mode: CandidateMode,
+    mode: CandidateSet,
 }
 
 /// Why a run stopped.
@@ -92,6 +95,8 @@ pub struct AcoRun {
     pub iteration_best_trace: Vec<f64>,
     /// Solutions evaluated up to the end of each cycle.
     pub evaluations_trace: Vec<u64>,
+    /// Seconds since the run started, at the end of each cycle.
+    pub seconds_trace: Vec<f64>,
     pub evaluations: u64,
     pub cycles_done: usize,
     /// Cycle (1-based) in which the best was found.
@@ -105,11 +110,11 @@ pub struct AcoRun {
 
 impl AcoInstance {
     /// Precompute the RNG start and the candidate graph.
-    pub fn new(ps: PointSet, mode: CandidateMode) -> MwtResult<Self> {
+    pub fn new(ps: PointSet, mode: CandidateSet) -> MwtResult<Self> {
         let graph = match mode {
-            CandidateMode::All => CandidateGraph::all(&ps)?,
-            CandidateMode::Local => CandidateGraph::local(&ps, LOCAL_K)?,
-            CandidateMode::Diamond => CandidateGraph::diamond(&ps)?,
+            CandidateSet::All => ConstructionGraph::all(&ps)?,
+            CandidateSet::Local => ConstructionGraph::local(&ps, LOCAL_K)?,
+            CandidateSet::Diamond => ConstructionGraph::diamond(&ps)?,
         };
         let init = AntState::initial(&graph);
         Ok(AcoInstance {
@@ -123,10 +128,10 @@ impl AcoInstance {
     pub fn points(&self) -> &PointSet {
         &self.ps
     }
-    pub fn graph(&self) -> &CandidateGraph {
+    pub fn graph(&self) -> &ConstructionGraph {
         &self.graph
     }
-    pub fn mode(&self) -> CandidateMode {
+    pub fn mode(&self) -> CandidateSet {
         self.mode
     }
     /// Bytes held by the precomputation.
@@ -223,14 +228,15 @@ impl AcoInstance {
         progress: &mut dyn FnMut(Progress) -> bool,
     ) -> MwtResult<AcoRun> {
         params.validate()?;
-        let mut colony = Colony::new(self, params, weight, seed);
         let t0 = Instant::now();
+        let mut colony = Colony::new(self, params, weight, seed);
         let mut stop = StopReason::Cycles;
         for cycle in 1..=params.cycles {
             colony.construct_solutions();
             colony.daemon_actions();
             colony.update_statistics(cycle);
             colony.update_trails();
+            colony.seconds_trace.push(t0.elapsed().as_secs_f64());
             let best = colony.best.weight;
             if params.target_weight.is_some_and(|t| best <= t) {
                 stop = StopReason::Target;
@@ -280,6 +286,7 @@ struct Colony<'a> {
     best_trace: Vec<f64>,
     iteration_best_trace: Vec<f64>,
     evaluations_trace: Vec<u64>,
+    seconds_trace: Vec<f64>,
     evaluations: u64,
 }
 
@@ -311,6 +318,7 @@ impl<'a> Colony<'a> {
             best_trace: Vec::with_capacity(params.cycles),
             iteration_best_trace: Vec::with_capacity(params.cycles),
             evaluations_trace: Vec::with_capacity(params.cycles),
+            seconds_trace: Vec::with_capacity(params.cycles),
             evaluations: 0,
         }
     }
@@ -417,6 +425,7 @@ impl<'a> Colony<'a> {
             best_trace: self.best_trace,
             iteration_best_trace: self.iteration_best_trace,
             evaluations_trace: self.evaluations_trace,
+            seconds_trace: self.seconds_trace,
             evaluations: self.evaluations,
             best_cycle: self.best_cycle,
             tau0: self.tau0,

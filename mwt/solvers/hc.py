@@ -60,4 +60,4 @@ def run_hc(
     return result(out)
 
 
-register(SolverSpec("hc", HcParams, run_hc, True, "hill climbing over edge flips"))
+register(SolverSpec("hc", HcParams, run_hc, True, "hill climbing over edge flips", version=1))

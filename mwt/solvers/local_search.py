@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from mwt.solvers import protocol
+
 #: Start triangulations: Delaunay, greedy, or a random-order insertion.
 STARTS = ("delaunay", "greedy", "random")
 
@@ -73,7 +75,7 @@ _INFO = ("flips", "start_weight", "interior_edges", "memory_bytes")
 def result(out: dict[str, Any], extra_info: tuple[str, ...] = ()) -> dict[str, Any]:
     """The core's dict in the solver-core layout (edges, trace, evaluations, info)."""
     info: dict[str, Any] = {
-        "stop_reason": str(out["stop_reason"]),
+        "stop_reason": protocol.stop_reason(str(out["stop_reason"])),
         "iterations": int(out["iterations"]),
     }
     for key in _INFO + extra_info:
@@ -81,7 +83,7 @@ def result(out: dict[str, Any], extra_info: tuple[str, ...] = ()) -> dict[str, A
         info[key] = float(v) if isinstance(v, float) else int(v)
     return {
         "edges": out["edges"],
-        "trace": dict(out["trace"]),
+        "trace": protocol.trace(**out["trace"]),
         "evaluations": int(out["evaluations"]),
         "info": info,
     }

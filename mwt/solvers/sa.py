@@ -104,4 +104,4 @@ def run_sa(
     )
 
 
-register(SolverSpec("sa", SaParams, run_sa, True, "simulated annealing over edge flips"))
+register(SolverSpec("sa", SaParams, run_sa, True, "simulated annealing over edge flips", version=1))

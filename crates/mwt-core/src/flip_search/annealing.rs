@@ -21,8 +21,8 @@ use super::monitor::{Budget, FlipRun, Monitor, Progress, StopReason};
 use super::moves::FlipState;
 use super::start::Start;
 use crate::error::{MwtError, MwtResult};
-use crate::points::PointSet;
-use crate::weight::Weight;
+use crate::geometry::points::PointSet;
+use crate::geometry::weight::Weight;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -236,7 +236,7 @@ pub fn simulated_annealing(
     let schedule = Schedule::new(t0, p.alpha, p.t_final_ratio)?;
     let m = st.num_interior() as u32;
     let moves = ((p.sweeps * f64::from(m)).ceil() as u64).max(1);
-    let mut mon = Monitor::new(&p.budget, schedule.steps, progress);
+    let mut mon = Monitor::new(&p.budget, schedule.steps, &st, progress);
     let (mut accepted_uphill, mut rejected, mut legal) = (0u64, 0u64, 0u64);
     let evaluations_before = st.evaluations;
     let mut stop = StopReason::Iterations;
@@ -291,9 +291,9 @@ pub fn simulated_annealing(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::Mesh;
+    use crate::triangulation::mesh::Mesh;
     use crate::test_support::{lattice, uniform};
-    use crate::weight::total_weight;
+    use crate::geometry::weight::total_weight;
 
     fn run(ps: &PointSet, w: Weight, seed: u64, p: &AnnealingParams) -> AnnealingRun {
         simulated_annealing(ps, w, seed, p, &mut |_| true).unwrap()

@@ -24,8 +24,8 @@ use super::monitor::{Budget, FlipRun, Monitor, Progress, StopReason};
 use super::moves::{FlipState, Move};
 use super::start::Start;
 use crate::error::{MwtError, MwtResult};
-use crate::points::PointSet;
-use crate::weight::Weight;
+use crate::geometry::points::PointSet;
+use crate::geometry::weight::Weight;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -89,7 +89,7 @@ pub fn hill_climbing(
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut st = FlipState::new(ps.points(), w, p.start.mesh(ps, &mut rng)?);
     let start_weight = st.current();
-    let mut mon = Monitor::new(&p.budget, 0, progress);
+    let mut mon = Monitor::new(&p.budget, 0, &st, progress);
     let m = st.num_interior();
     let stop = match p.variant {
         Variant::First => first_improvement(&mut st, &mut mon, &mut rng),
@@ -269,10 +269,10 @@ fn descend(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::local_search::is_locally_minimal;
-    use crate::mesh::Mesh;
+    use crate::triangulation::flips::is_locally_minimal;
+    use crate::triangulation::mesh::Mesh;
     use crate::test_support::{lattice, uniform};
-    use crate::weight::total_weight;
+    use crate::geometry::weight::total_weight;
 
     fn run(ps: &PointSet, w: Weight, seed: u64, p: &HillClimbingParams) -> FlipRun {
         hill_climbing(ps, w, seed, p, &mut |_| true).unwrap()

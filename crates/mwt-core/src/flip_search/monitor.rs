@@ -3,7 +3,7 @@
 
 use super::moves::FlipState;
 use crate::error::{MwtError, MwtResult};
-use crate::points::Edge;
+use crate::geometry::points::Edge;
 use std::time::Instant;
 
 /// Why a run stopped (the names are the trace/info vocabulary of the
@@ -118,10 +118,12 @@ pub struct Monitor<'b, 'p> {
 const CLOCK_EVERY: u64 = 256;
 
 impl<'b, 'p> Monitor<'b, 'p> {
-    /// `planned`: iterations planned (0 if unknown), for the progress callback.
+    /// `planned`: iterations planned (0 if unknown), for the progress
+    /// callback; `st`: the search at its start.
     pub fn new(
         budget: &'b Budget,
         planned: usize,
+        st: &FlipState,
         progress: &'p mut dyn FnMut(Progress) -> bool,
     ) -> Self {
         Monitor {
@@ -131,7 +133,7 @@ impl<'b, 'p> Monitor<'b, 'p> {
             progress,
             trace: Trace::default(),
             last_improvement: 0,
-            best_at_last_point: f64::INFINITY,
+            best_at_last_point: st.best(),
         }
     }
 
@@ -181,8 +183,8 @@ impl<'b, 'p> Monitor<'b, 'p> {
         it
     }
 
-    /// Iterations since the one that last lowered the best (the start counts
-    /// as iteration 0).
+    /// Iterations since the one that last lowered the best (the start is
+    /// iteration 0).
     pub fn iterations_without_improvement(&self) -> usize {
         self.trace.iteration.len() - self.last_improvement
     }

@@ -16,9 +16,9 @@
 //! ([`Neumaier`]) sum of the start's edge weights and every flip's two terms,
 //! so it stays within a few ulps of the canonical [`total_weight`].
 
-use crate::mesh::{HalfEdge, Mesh};
-use crate::points::{Edge, Point};
-use crate::weight::{total_weight, Neumaier, Weight};
+use crate::triangulation::mesh::{HalfEdge, Mesh};
+use crate::geometry::points::{Edge, Point};
+use crate::geometry::weight::{total_weight, Neumaier, Weight};
 
 /// "Not an interior edge" in [`FlipState`]'s slot-to-edge map.
 const HULL: u32 = u32::MAX;
@@ -222,7 +222,7 @@ impl<'a> FlipState<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::delaunay::delaunay;
+    use crate::triangulation::delaunay::delaunay;
     use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;

@@ -358,3 +358,25 @@ def test_three_points_and_collinear_rows() -> None:
     row = np.array([[x, 0] for x in range(8)] + [[3.5, 1.0]], dtype=float)
     for solver in SOLVERS:
         assert mwt.solve(row, solver, seed=0, start="random").valid
+
+
+# --- the Hydra configs, through the real runner and store ------------------------------
+
+
+def test_yaml_configs_run_a_study(tmp_path) -> None:
+    from runner_helpers import compose_study
+
+    from mwt.runner.study import run_study
+    from mwt.store import load_runs
+
+    for solver, grid in [("sa", "+grid.alpha=[0.8,0.9]"), ("hc", "+grid.variant=[first,best]")]:
+        cfg = compose_study(
+            tmp_path,
+            [f"solver={solver}", "instance.n=[20]", "repeats=2", grid, f"name={solver}"],
+        )
+        assert cfg.solver.start == ("random" if solver == "sa" else "delaunay")
+        s = run_study(cfg)
+        assert (s.done, s.failed) == (4, 0)
+        df = load_runs(solver, base=tmp_path)
+        assert len(df) == 4 and df["valid"].all()
+        assert set(df["solver_version"]) == {f"{solver}/1"}

@@ -2,7 +2,8 @@
 writes one results table (markdown) per module into ``--out/results.md``.
 
 Each module exposes ``run(quick: bool) -> tuple[str, list[dict]]``: a section
-title and rows (one dict per measured case, same keys in every row). Rows
+title and rows (one dict per measured case, same keys in every row), or a
+list of such pairs for a module that measures several tables. Rows
 may carry a ``target`` and a ``met`` column. Benchmarks are measurements,
 never pass/fail tests.
 """
@@ -65,10 +66,13 @@ def main() -> None:
         m = importlib.import_module(f"benches.{mod}")
         print(f"== {mod}", flush=True)
         t0 = time.perf_counter()
-        title, rows = m.run(quick=args.quick)
-        section = f"\n## {title}\n\n{_table(rows)}\n({time.perf_counter() - t0:.1f} s)\n"
-        print(section, flush=True)
-        parts.append(section)
+        result = m.run(quick=args.quick)
+        tables = result if isinstance(result, list) else [result]
+        for title, rows in tables:
+            section = f"\n## {title}\n\n{_table(rows)}\n"
+            print(section, flush=True)
+            parts.append(section)
+        parts.append(f"({time.perf_counter() - t0:.1f} s)\n")
     (out / "results.md").write_text("".join(parts))
     print(f"wrote {out / 'results.md'}")
 

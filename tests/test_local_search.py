@@ -173,7 +173,7 @@ def test_deterministic_starts_do_not_depend_on_the_seed_for_best_improvement() -
 
 def test_beat_greedy_on_levcopoulos_sets() -> None:
     # Measured 2026-12-16, seeds 0-2, defaults: LEV100 greedy 1356.77 (gap 106.6 % to
-    # the exact 656.6); sa gaps 10.0 / 0.0 / 0.0 %, hc (delaunay start) 20.6 %.
+    # the exact 656.57); sa gaps 10.0 / 0.0 / 0.0 %, hc (delaunay start) 20.6 %.
     # LEV49 (GA paper's Example 1): greedy 524.75, hc 385.63; sa from Delaunay 355.14.
     for inst, solvers in [
         (levcopoulos(100), [("sa", {}), ("hc", {}), ("hc", {"variant": "best"})]),

@@ -24,8 +24,9 @@ pub enum Start {
     /// the run's RNG, each splitting the triangle (or edge) it falls in or
     /// joined to the hull edges it sees, with no legalisation
     /// ([`crate::ga::init::random_insertion`], the GA's initial strings).
-    /// Every triangulation has positive probability; the distribution is
-    /// not uniform over triangulations.
+    /// Heavy and varied, but not uniform over triangulations, and not every
+    /// triangulation can come out (the last point inserted has degree 3 or
+    /// 4, or sees its neighbours as a hull chain).
     Random,
 }
 

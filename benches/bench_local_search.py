@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import partial
 
 import numpy as np
 
@@ -50,8 +51,10 @@ def _rate(n: int, solver: str, params: dict, min_evaluations: int) -> dict:
     cpu = search_wall = start_cpu = 0.0
     seed = 0
     while evals < min_evaluations:
-        r, c, _ = _cpu(lambda s=seed: mwt.solve(pts, solver, seed=s, **params))
-        _, c1, _ = _cpu(lambda s=seed: mwt.solve(pts, solver, seed=s, **{**params, "max_evaluations": 1}))
+        r, c, _ = _cpu(partial(mwt.solve, pts, solver, seed=seed, **params))
+        _, c1, _ = _cpu(
+            lambda s=seed: mwt.solve(pts, solver, seed=s, **{**params, "max_evaluations": 1})
+        )
         evals += r.evaluations
         flips += r.info["flips"]
         cpu += c
@@ -116,7 +119,7 @@ def quality(quick: bool) -> list[dict]:
                     steps = math.floor(math.log(1e-3) / math.log(0.95)) + 1
                     p["sweeps"] = p["max_evaluations"] / (steps * m)
                 for s in seeds:
-                    r, c, _ = _cpu(lambda pts=pts, s=s, p=p: mwt.solve(pts, solver, seed=s, **p))
+                    r, c, _ = _cpu(partial(mwt.solve, pts, solver, seed=s, **p))
                     assert r.valid
                     gaps.append(100.0 * (r.weight / w - 1.0))
                     evals.append(r.evaluations)

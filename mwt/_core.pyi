@@ -44,7 +44,6 @@ def ga_solve(
     progress: Callable[[int, int, float], object] | None = None,
     progress_interval: float = 0.1,
 ) -> dict[str, Any]: ...
-
 def sa_solve(
     points: npt.NDArray[np.float64],
     weight: str,

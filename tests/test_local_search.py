@@ -105,7 +105,9 @@ def test_the_independent_check_finds_improving_flips() -> None:
     pts = uniform(40, 5)
     start = mwt.solve(pts, "hc", seed=1, start="random", max_evaluations=1)
     assert len(improving_flips(pts, start.edges, "euclidean")) > 5
-    assert improving_flips(pts, mwt.solve(pts, "hc", seed=1, start="random").edges, "euclidean") == []
+    assert (
+        improving_flips(pts, mwt.solve(pts, "hc", seed=1, start="random").edges, "euclidean") == []
+    )
 
 
 # --- validity, optimality, determinism -------------------------------------------------
@@ -177,7 +179,10 @@ def test_beat_greedy_on_levcopoulos_sets() -> None:
     # LEV49 (GA paper's Example 1): greedy 524.75, hc 385.63; sa from Delaunay 355.14.
     for inst, solvers in [
         (levcopoulos(100), [("sa", {}), ("hc", {}), ("hc", {"variant": "best"})]),
-        (levcopoulos(49), [("sa", {"start": "delaunay"}), ("hc", {}), ("hc", {"variant": "random"})]),
+        (
+            levcopoulos(49),
+            [("sa", {"start": "delaunay"}), ("hc", {}), ("hc", {"variant": "random"})],
+        ),
     ]:
         gt = mwt.solve(inst, "greedy").weight
         for solver, params in solvers:

@@ -100,7 +100,14 @@ def run_sa(
         )
     return result(
         out,
-        ("t0", "temperature_steps", "moves_per_temperature", "accepted_uphill", "rejected", "illegal"),
+        (
+            "t0",
+            "temperature_steps",
+            "moves_per_temperature",
+            "accepted_uphill",
+            "rejected",
+            "illegal",
+        ),
     )
 
 

@@ -98,7 +98,10 @@ impl AnnealingParams {
             ));
         }
         if self.stagnation == Some(0) {
-            return Err(MwtError::param("stagnation", "must be >= 1 temperature step, got 0"));
+            return Err(MwtError::param(
+                "stagnation",
+                "must be >= 1 temperature step, got 0",
+            ));
         }
         self.budget.validate()?;
         Schedule::steps(self.alpha, self.t_final_ratio).map(|_| ())
@@ -265,8 +268,7 @@ pub fn simulated_annealing(
             now = Some(StopReason::Iterations);
         }
         if now.is_none()
-            && p
-                .stagnation
+            && p.stagnation
                 .is_some_and(|s| mon.iterations_without_improvement() >= s)
         {
             now = Some(StopReason::Stagnation);
@@ -291,9 +293,9 @@ pub fn simulated_annealing(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::triangulation::mesh::Mesh;
-    use crate::test_support::{lattice, uniform};
     use crate::geometry::weight::total_weight;
+    use crate::test_support::{lattice, uniform};
+    use crate::triangulation::mesh::Mesh;
 
     fn run(ps: &PointSet, w: Weight, seed: u64, p: &AnnealingParams) -> AnnealingRun {
         simulated_annealing(ps, w, seed, p, &mut |_| true).unwrap()
@@ -332,18 +334,25 @@ mod tests {
         assert!(metropolis(0.0, 1.0, &mut rng), "exp(0) = 1");
         let trials = 200_000;
         for (delta, t) in [(1.0, 1.0), (2.0, 0.5), (0.1, 1.0)] {
-            let hits = (0..trials).filter(|_| metropolis(delta, t, &mut rng)).count();
+            let hits = (0..trials)
+                .filter(|_| metropolis(delta, t, &mut rng))
+                .count();
             let p: f64 = (-delta / t).exp();
             let sd = (p * (1.0 - p) / trials as f64).sqrt();
             let got = hits as f64 / trials as f64;
-            assert!((got - p).abs() < 5.0 * sd, "delta {delta} T {t}: {got} vs {p}");
+            assert!(
+                (got - p).abs() < 5.0 * sd,
+                "delta {delta} T {t}: {got} vs {p}"
+            );
         }
     }
 
     #[test]
     fn initial_temperature_matches_p0_on_the_sampled_moves() {
         let ps = uniform(60, 2);
-        let mesh = Start::Delaunay.mesh(&ps, &mut Pcg64::seed_from_u64(0)).unwrap();
+        let mesh = Start::Delaunay
+            .mesh(&ps, &mut Pcg64::seed_from_u64(0))
+            .unwrap();
         let mut st = FlipState::new(ps.points(), Weight::Euclidean, mesh);
         let mut rng = Pcg64::seed_from_u64(3);
         let t0 = initial_temperature(&mut st.clone(), 0.5, T0_ATTEMPTS, &mut rng.clone());
@@ -385,7 +394,10 @@ mod tests {
 
     #[test]
     fn runs_are_valid_deterministic_and_counted() {
-        for (ps, w) in [(uniform(60, 5), Weight::Euclidean), (lattice(6), Weight::Squared)] {
+        for (ps, w) in [
+            (uniform(60, 5), Weight::Euclidean),
+            (lattice(6), Weight::Squared),
+        ] {
             for start in [Start::Delaunay, Start::Greedy, Start::Random] {
                 let p = AnnealingParams {
                     start,
@@ -397,9 +409,15 @@ mod tests {
                 assert_eq!(a.run.edges, b.run.edges);
                 let (ta, tb) = (&a.run.trace, &b.run.trace);
                 assert_eq!((&ta.best, &ta.current), (&tb.best, &tb.current));
-                assert_eq!((&ta.evaluations, &ta.temperature), (&tb.evaluations, &tb.temperature));
+                assert_eq!(
+                    (&ta.evaluations, &ta.temperature),
+                    (&tb.evaluations, &tb.temperature)
+                );
                 let r = &a.run;
-                Mesh::from_edges(&ps, &r.edges).unwrap().sanity_check(&ps).unwrap();
+                Mesh::from_edges(&ps, &r.edges)
+                    .unwrap()
+                    .sanity_check(&ps)
+                    .unwrap();
                 assert_eq!(total_weight(ps.points(), &r.edges, w), r.weight);
                 assert!(r.weight <= r.start_weight);
                 // A lattice start may have sideways flips only (T_0 = 0).
@@ -411,7 +429,12 @@ mod tests {
                 assert_eq!(a.illegal + a.rejected + r.flips, moves);
                 assert!(r.evaluations >= moves + T0_SAMPLES as u64);
                 assert!(r.trace.best.windows(2).all(|x| x[1] <= x[0]));
-                assert!(r.trace.best.iter().zip(&r.trace.current).all(|(b, c)| b <= c));
+                assert!(r
+                    .trace
+                    .best
+                    .iter()
+                    .zip(&r.trace.current)
+                    .all(|(b, c)| b <= c));
             }
         }
         let ps = uniform(60, 5);
@@ -439,7 +462,10 @@ mod tests {
                 ..d()
             },
         );
-        assert_eq!((r.run.stop_reason, r.run.evaluations), (StopReason::Evaluations, 1000));
+        assert_eq!(
+            (r.run.stop_reason, r.run.evaluations),
+            (StopReason::Evaluations, 1000)
+        );
         let r = run(
             &ps,
             Weight::Euclidean,
@@ -460,11 +486,11 @@ mod tests {
         })
         .unwrap();
         assert_eq!(seen, vec![1, 2, 3, 4]);
-        assert_eq!((r.run.stop_reason, r.run.iterations), (StopReason::Cancelled, 4));
-        let bad = AnnealingParams {
-            p0: 1.0,
-            ..d()
-        };
+        assert_eq!(
+            (r.run.stop_reason, r.run.iterations),
+            (StopReason::Cancelled, 4)
+        );
+        let bad = AnnealingParams { p0: 1.0, ..d() };
         assert!(simulated_annealing(&ps, Weight::Euclidean, 0, &bad, &mut |_| true).is_err());
     }
 }

@@ -269,10 +269,10 @@ fn descend(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::weight::total_weight;
+    use crate::test_support::{lattice, uniform};
     use crate::triangulation::flips::is_locally_minimal;
     use crate::triangulation::mesh::Mesh;
-    use crate::test_support::{lattice, uniform};
-    use crate::geometry::weight::total_weight;
 
     fn run(ps: &PointSet, w: Weight, seed: u64, p: &HillClimbingParams) -> FlipRun {
         hill_climbing(ps, w, seed, p, &mut |_| true).unwrap()
@@ -280,7 +280,10 @@ mod tests {
 
     #[test]
     fn every_variant_ends_in_a_local_optimum() {
-        for (k, ps) in [uniform(60, 1), uniform(90, 2), lattice(6)].iter().enumerate() {
+        for (k, ps) in [uniform(60, 1), uniform(90, 2), lattice(6)]
+            .iter()
+            .enumerate()
+        {
             for w in [Weight::Euclidean, Weight::Squared] {
                 for variant in [Variant::First, Variant::Best, Variant::Random] {
                     for start in [Start::Delaunay, Start::Random] {
@@ -292,7 +295,10 @@ mod tests {
                         let r = run(ps, w, k as u64, &p);
                         assert_eq!(r.stop_reason, StopReason::LocalOptimum);
                         let m = Mesh::from_edges(ps, &r.edges).unwrap();
-                        assert!(is_locally_minimal(&m, ps.points(), w), "{variant:?} {start:?}");
+                        assert!(
+                            is_locally_minimal(&m, ps.points(), w),
+                            "{variant:?} {start:?}"
+                        );
                         assert_eq!(total_weight(ps.points(), &r.edges, w), r.weight);
                         assert!(r.weight <= r.start_weight);
                         let t = &r.trace;
@@ -388,7 +394,10 @@ mod tests {
                 ..Budget::default()
             }),
         );
-        assert_eq!((r.stop_reason, r.evaluations), (StopReason::Evaluations, 300));
+        assert_eq!(
+            (r.stop_reason, r.evaluations),
+            (StopReason::Evaluations, 300)
+        );
         Mesh::from_edges(&ps, &r.edges).unwrap();
         let r = run(
             &ps,
@@ -420,7 +429,10 @@ mod tests {
                 ..Default::default()
             };
             let r = run(&ps, Weight::Euclidean, 0, &p);
-            assert_eq!((r.stop_reason, r.flips, r.iterations), (StopReason::LocalOptimum, 0, 1));
+            assert_eq!(
+                (r.stop_reason, r.flips, r.iterations),
+                (StopReason::LocalOptimum, 0, 1)
+            );
         }
     }
 }

@@ -154,7 +154,7 @@ impl<'b, 'p> Monitor<'b, 'p> {
         if b.target_weight.is_some_and(|t| st.best() <= t) {
             return Some(StopReason::Target);
         }
-        if st.evaluations % CLOCK_EVERY == 0 {
+        if st.evaluations.is_multiple_of(CLOCK_EVERY) {
             if let Some(t) = b.time_limit {
                 if self.seconds() >= t {
                     return Some(StopReason::TimeLimit);
@@ -193,7 +193,11 @@ impl<'b, 'p> Monitor<'b, 'p> {
     /// iterations and on the last one) and the stops checked per iteration.
     /// `stop` is the stop already decided (None: go on); the result is the
     /// final decision.
-    pub fn end_iteration(&mut self, st: &FlipState, stop: Option<StopReason>) -> Option<StopReason> {
+    pub fn end_iteration(
+        &mut self,
+        st: &FlipState,
+        stop: Option<StopReason>,
+    ) -> Option<StopReason> {
         let it = self.trace.iteration.len();
         let stop = stop.or_else(|| {
             let b = self.budget;
@@ -207,7 +211,7 @@ impl<'b, 'p> Monitor<'b, 'p> {
                 None
             }
         });
-        if it % self.budget.progress_every == 0 || stop.is_some() {
+        if it.is_multiple_of(self.budget.progress_every) || stop.is_some() {
             let go_on = (self.progress)(Progress {
                 iteration: it,
                 iterations: self.planned,
@@ -286,7 +290,10 @@ mod tests {
                 ..Budget::default()
             },
         ];
-        for (b, name) in bad.iter().zip(["max_evaluations", "time_limit", "progress_every"]) {
+        for (b, name) in bad
+            .iter()
+            .zip(["max_evaluations", "time_limit", "progress_every"])
+        {
             match b.validate() {
                 Err(MwtError::Parameter { name: n, .. }) => assert_eq!(n, name),
                 other => panic!("expected a parameter error, got {other:?}"),

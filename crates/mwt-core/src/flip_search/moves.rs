@@ -16,9 +16,9 @@
 //! ([`Neumaier`]) sum of the start's edge weights and every flip's two terms,
 //! so it stays within a few ulps of the canonical [`total_weight`].
 
-use crate::triangulation::mesh::{HalfEdge, Mesh};
 use crate::geometry::points::{Edge, Point};
 use crate::geometry::weight::{total_weight, Neumaier, Weight};
+use crate::triangulation::mesh::{HalfEdge, Mesh};
 
 /// "Not an interior edge" in [`FlipState`]'s slot-to-edge map.
 const HULL: u32 = u32::MAX;
@@ -144,9 +144,11 @@ impl<'a> FlipState<'a> {
     pub fn improving(&mut self, i: u32) -> Option<Move> {
         self.evaluations += 1;
         let (old, new) = self.quad_weights(i);
-        (new < old && self.mesh.is_flippable(self.pts, self.interior[i as usize])).then_some(
-            Move { edge: i, old, new },
-        )
+        (new < old && self.mesh.is_flippable(self.pts, self.interior[i as usize])).then_some(Move {
+            edge: i,
+            old,
+            new,
+        })
     }
 
     /// Make the move (legal, from [`FlipState::evaluate`] or
@@ -222,8 +224,8 @@ impl<'a> FlipState<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::triangulation::delaunay::delaunay;
     use crate::test_support::{lattice, uniform};
+    use crate::triangulation::delaunay::delaunay;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -235,7 +237,11 @@ mod tests {
             let mut st = FlipState::new(ps.points(), w, mesh);
             let mut rng = Pcg64::seed_from_u64(seed);
             let m = st.num_interior() as u32;
-            let hull = st.mesh().edge_half_edges().filter(|&h| st.mesh().is_hull(h)).count();
+            let hull = st
+                .mesh()
+                .edge_half_edges()
+                .filter(|&h| st.mesh().is_hull(h))
+                .count();
             assert_eq!(m as usize + hull, st.mesh().edges().len());
             let mut made = 0;
             for _ in 0..2000 {

@@ -1,11 +1,11 @@
 //! The triangulation a flip search starts from.
 
-use crate::triangulation::delaunay::delaunay;
 use crate::error::{MwtError, MwtResult};
 use crate::ga::init::random_insertion;
+use crate::geometry::points::PointSet;
+use crate::triangulation::delaunay::delaunay;
 use crate::triangulation::greedy::greedy;
 use crate::triangulation::mesh::Mesh;
-use crate::geometry::points::PointSet;
 use rand_pcg::Pcg64;
 
 /// Largest n for the `random` start: random-order insertion locates each

@@ -16,6 +16,7 @@ import pytest
 
 import mwt
 from mwt.instances import levcopoulos, load_collection
+from mwt.solvers import get_solver
 from mwt.solvers.hc import HcParams
 from mwt.solvers.sa import SaParams
 
@@ -328,11 +329,11 @@ def test_progress_and_cancel(solver: str) -> None:
     ],
 )
 def test_bad_parameters_name_the_field(solver: str, field: str, value: object) -> None:
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
+    # The declaration's one error format: "<solver>: <field> = <value>: allowed <range>".
+    with pytest.raises(ValueError, match=rf"^{solver}: {field} = .*: allowed"):
         mwt.solve(uniform(10, 0), solver, seed=0, **{field: value})
-    params = SaParams if solver == "sa" else HcParams
-    with pytest.raises(ValueError, match=rf"^{field} must be"):
-        params(**{field: value}).check()
+    with pytest.raises(ValueError, match=rf"^{field} = .*: allowed"):
+        get_solver(solver).param_spec(field).check(value)
 
 
 def test_core_checks_too_and_refuses_what_cannot_finish() -> None:
@@ -351,6 +352,8 @@ def test_core_checks_too_and_refuses_what_cannot_finish() -> None:
         _core.hc_solve(pts, "manhattan", 0, start="delaunay", variant="first", **none)
     with pytest.raises(ValueError, match="seed"):
         mwt.solve(pts, "hc", seed=-1)
+    # The parameter objects derive from the declarations, defaults included.
+    assert (SaParams().start, SaParams().alpha, HcParams().variant) == ("random", 0.95, "first")
     with pytest.raises(ValueError, match="unknown parameter.*variant"):
         mwt.solve(pts, "sa", variant="first")
 

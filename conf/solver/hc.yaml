@@ -1,9 +1,7 @@
-# Hill climbing over edge flips to a local optimum, schema solver/hc_schema = mwt's
-# HcParams (types, defaults; docs/local_search.md). variant: first | best | random.
-# Unlisted fields (max_evaluations, time_limit, target_weight) keep HcParams' defaults.
+# Hill climbing over edge flips (docs/local_search.md). Schema solver/hc_schema: every
+# parameter with its declared default (mwt/solvers/hc.py; table in docs/parameters.md).
+# List here only what differs.
 defaults:
   - hc_schema
 
 name: hc
-start: delaunay
-variant: first

@@ -8,6 +8,8 @@ mod flip_search;
 mod ga;
 mod general_position;
 mod greedy;
+mod params;
+mod protocol;
 mod validate;
 
 use convert::{edges_from_array, edges_to_array, points_from_array, to_py_err};

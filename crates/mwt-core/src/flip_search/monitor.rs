@@ -68,7 +68,17 @@ impl Budget {
         if self.max_evaluations == Some(0) {
             return Err(MwtError::param("max_evaluations", "must be >= 1, got 0"));
         }
-        MwtError::check_optional_stops(self.time_limit, self.target_weight)?;
+        if let Some(t) = self.time_limit {
+            if t.is_nan() || t <= 0.0 {
+                return Err(MwtError::param(
+                    "time_limit",
+                    format!("must be > 0 seconds, got {t}"),
+                ));
+            }
+        }
+        if self.target_weight.is_some_and(f64::is_nan) {
+            return Err(MwtError::param("target_weight", "must be a number, got NaN"));
+        }
         if self.progress_every < 1 {
             return Err(MwtError::param("progress_every", "must be >= 1, got 0"));
         }

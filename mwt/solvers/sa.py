@@ -97,9 +97,18 @@ def run_sa(
         )
     return result(
         out,
-        ("t0", "temperature_steps", "moves_per_temperature", "accepted_uphill", "rejected", "illegal"),
+        (
+            "t0",
+            "temperature_steps",
+            "moves_per_temperature",
+            "accepted_uphill",
+            "rejected",
+            "illegal",
+        ),
     )
 
 
-SPEC = register(SolverSpec("sa", PARAMS, run_sa, True, "simulated annealing over edge flips", version=1))
+SPEC = register(
+    SolverSpec("sa", PARAMS, run_sa, True, "simulated annealing over edge flips", version=1)
+)
 SaParams = SPEC.params_type

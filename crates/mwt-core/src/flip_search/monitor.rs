@@ -77,7 +77,10 @@ impl Budget {
             }
         }
         if self.target_weight.is_some_and(f64::is_nan) {
-            return Err(MwtError::param("target_weight", "must be a number, got NaN"));
+            return Err(MwtError::param(
+                "target_weight",
+                "must be a number, got NaN",
+            ));
         }
         if self.progress_every < 1 {
             return Err(MwtError::param("progress_every", "must be >= 1, got 0"));

@@ -23,11 +23,18 @@
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
+use crate::exact::kd_tree::{KdTree, Node};
 use crate::hull::hull_edges;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, Point, PointSet};
+use crate::points::{BBox, Edge, Point, PointSet};
 use crate::predicates::point_in_segment_interior;
+use rayon::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+#[allow(clippy::declare_interior_mutable_const)]
+const Z: AtomicU64 = AtomicU64::new(0);
+pub static STAT: [AtomicU64; 8] = [Z; 8];
 
 /// Base angle of the diamond test (Drysdale, McElfresh & Snoeyink): pi/4.6.
 pub const DIAMOND_ANGLE: f64 = PI / 4.6;
@@ -62,7 +69,8 @@ fn clearly_in_left_triangle(p: Point, q: Point, r: Point, tan_t: f64) -> bool {
 }
 
 /// Diamond-test survivors of all pairs, plus all convex hull edges, sorted.
-/// Never contains an edge that passes through a third input point.
+/// Never contains an edge that passes through a third input point. Runs on
+/// the current rayon pool (the result does not depend on its size).
 pub fn diamond_candidates(ps: &PointSet) -> Vec<Edge> {
     diamond_candidates_with_angle(ps, DIAMOND_ANGLE)
 }
@@ -70,147 +78,309 @@ pub fn diamond_candidates(ps: &PointSet) -> Vec<Edge> {
 /// As [`diamond_candidates`] with another base angle in (0, pi/2) (a smaller
 /// angle keeps more edges; pi/8 is Das & Joseph's original test).
 pub fn diamond_candidates_with_angle(ps: &PointSet, theta: f64) -> Vec<Edge> {
-    let pts = ps.points();
-    let n = pts.len();
-    let grid = PointGrid::new(pts, 1.0);
-    // Shrink the angle a little: a smaller diamond is conservative.
-    let theta = theta * (1.0 - 1e-9);
-    let tan_t = theta.tan();
-    let factor = witness_factors(theta);
-    let cmin = grid.cmin();
-    let max_ring = grid.nx.max(grid.ny);
-    let mut out: Vec<Edge> = Vec::new();
-    let mut seen: Vec<u32> = Vec::new();
-    let mut polar: Vec<(f64, f64)> = Vec::new();
-    let mut pending: Vec<Vec<(u32, f64, f64)>> = vec![Vec::new(); BINS];
-    let mut left = [f64::INFINITY; BINS];
-    let mut right = [f64::INFINITY; BINS];
-    let mut reach = [0.0f64; BINS];
-    for p_idx in 0..n {
-        let p = pts[p_idx];
-        left.fill(f64::INFINITY);
-        right.fill(f64::INFINITY);
-        for (b, r) in reach.iter_mut().enumerate() {
-            *r = sector_reach(&grid, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
-        }
-        seen.clear();
-        polar.clear();
-        let (pix, piy) = (grid.ix(p.x) as isize, grid.iy(p.y) as isize);
-        let mut next_refine: isize = 8;
-        let mut settled = [false; BINS];
-        for k in 0..=max_ring as isize {
-            // Far out (only points near the boundary get here) skip points
-            // whose whole neighbourhood of bins (+-(theta + a bin)) is settled:
-            // they are neither needed as witnesses nor as partners q.
-            let skip_settled = k >= 8;
-            for_ring(&grid, pix, piy, k, |i| {
-                if skip_settled {
-                    let r = pts[i as usize];
-                    let mut a = (r.y - p.y).atan2(r.x - p.x);
-                    if a < 0.0 {
-                        a += 2.0 * PI;
-                    }
-                    let lo = floor_i((a - theta - BIN_W - 1e-6) / BIN_W);
-                    let hi = floor_i((a + theta + BIN_W + 1e-6) / BIN_W);
-                    if (lo..=hi).all(|b| settled[b.rem_euclid(BINS as i64) as usize]) {
-                        return;
-                    }
-                }
-                if i as usize != p_idx {
-                    seen.push(i);
-                    polar.push(add_witness(
-                        p,
-                        pts[i as usize],
-                        theta,
-                        &factor,
-                        &mut left,
-                        &mut right,
-                    ));
-                }
-            });
-            // All points at distance < k * cmin have now been seen.
-            let searched = k as f64 * cmin;
-            // The bisecting check costs O(seen): run it on a geometric
-            // schedule of rings (6, 8, 11, 15, ...) so its total stays linear.
-            let refine_now = k >= next_refine;
-            if refine_now {
-                next_refine = (k * 4 / 3).max(k + 1);
-            }
-            // A bin once settled stays settled: reach is fixed and the kill
-            // distances only shrink as witnesses are added.
-            let mut done = true;
-            for b in 0..BINS {
-                if settled[b] {
-                    continue;
-                }
-                let ok = reach[b] < searched
-                    || left[b].max(right[b]) < searched
-                    || (refine_now && {
-                        let lo = b as f64 * BIN_W;
-                        let wit: Vec<(f64, f64)> = polar
-                            .iter()
-                            .copied()
-                            .filter(|&(phi, _)| wrap(phi - lo).abs() <= BIN_W + theta + 1e-6)
-                            .collect();
-                        interval_done(&grid, p, lo, BIN_W, searched, &wit, theta, 4)
-                    });
-                if ok {
-                    settled[b] = true;
-                } else {
-                    done = false;
-                    break;
-                }
-            }
-            if done {
-                break;
-            }
-        }
-        // Pairs pq (q > p) not killed by the coarse bins, grouped per bin.
-        for v in pending.iter_mut() {
-            v.clear();
-        }
-        for (k, &q_idx) in seen.iter().enumerate() {
-            if (q_idx as usize) < p_idx {
-                continue;
-            }
-            let (ang, len) = polar[k];
-            let b = ((ang / BIN_W) as usize).min(BINS - 1);
-            let lo = b as f64 * BIN_W;
-            let hi = lo + BIN_W;
-            if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > left[b].max(right[b]) {
-                continue;
-            }
-            pending[b].push((q_idx, ang, len));
-        }
-        for (b, qs) in pending.iter().enumerate() {
-            if qs.is_empty() {
-                continue;
-            }
-            let lo = b as f64 * BIN_W;
-            let mut keep: Vec<u32> = Vec::new();
-            if qs.len() <= REFINE_MIN {
-                keep.extend(qs.iter().map(|q| q.0));
-            } else {
-                // Many pairs left in one bin (typically along the hull): refine
-                // the bin with the witnesses that can cover part of it.
-                let wit: Vec<(f64, f64)> = polar
-                    .iter()
-                    .copied()
-                    .filter(|&(phi, _)| wrap(phi - lo).abs() <= BIN_W + theta + 1e-6)
-                    .collect();
-                refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
-            }
-            for q_idx in keep {
-                if survives_explicit(&grid, pts, p_idx, q_idx as usize, tan_t, theta) {
-                    out.push(Edge::new(p_idx as u32, q_idx));
-                }
-            }
-        }
+    let tree = KdTree::new(ps.points());
+    let mut out = diamond_in_tree(&tree, theta);
+    for e in out.iter_mut() {
+        *e = Edge::new(tree.order[e.a()], tree.order[e.b()]);
     }
     out.extend(hull_edges(ps));
     out.sort_unstable();
     out.dedup();
     out
+}
+
+/// The diamond survivors (hull edges not added) in the tree's indices, each
+/// pair once, found from its lexicographically smaller endpoint.
+pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
+    let n = tree.len();
+    if n < 2 {
+        return Vec::new();
+    }
+    let bbox = BBox::of(&tree.pts);
+    let (w, h) = bbox.extent();
+    // Shrink the angle a little: a smaller diamond is conservative.
+    let theta = theta * (1.0 - 1e-9);
+    // Mean distance between neighbours on uniform points.
+    let spacing = (w * h / n as f64).sqrt();
+    let search = Search {
+        tree,
+        theta,
+        tan_t: theta.tan(),
+        factor: witness_factors(theta),
+        bbox,
+        first_refine: 8.0 * spacing,
+        check_step: 0.25 * spacing,
+        prune_from: 3.0 * spacing,
+    };
+    const CHUNK: usize = 256;
+    let chunks: Vec<Vec<Edge>> = (0..n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map_init(Scratch::default, |sc, c| {
+            let mut out = Vec::new();
+            for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let t0 = std::time::Instant::now();
+                let inner = search.point(p, sc, &mut out);
+                let ns = t0.elapsed().as_nanos() as u64;
+                STAT[if inner { 5 } else { 6 }].fetch_add(ns, Relaxed);
+                if !inner { STAT[7].fetch_add(1, Relaxed); }
+            }
+            out
+        })
+        .collect();
+    chunks.concat()
+}
+
+/// Bins of the directions a point's partners can have: q lexicographically
+/// after p means direction in [-pi/2, pi/2], bins 48..=63 and 0..=16, plus
+/// one bin of slack on either side against rounding of the angle.
+const TARGET: u64 = !(((1u64 << 29) - 1) << 18);
+
+/// Bins within reach of a witness for bin 0's left side (bins 0..=8), as a mask.
+const SIDE_SPAN: u64 = (1u64 << 9) - 1;
+
+struct Scratch {
+    left: [f64; BINS],
+    right: [f64; BINS],
+    /// Points seen: (tree index, angle in [0, 2 pi), distance).
+    seen: Vec<(u32, f64, f64)>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    pending: Vec<Vec<(u32, f64, f64)>>,
+    wit: Vec<(f64, f64)>,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            left: [f64::INFINITY; BINS],
+            right: [f64::INFINITY; BINS],
+            seen: Vec::new(),
+            heap: BinaryHeap::new(),
+            pending: Vec::new(),
+            wit: Vec::new(),
+        }
+    }
+}
+
+struct Search<'a> {
+    tree: &'a KdTree,
+    theta: f64,
+    tan_t: f64,
+    factor: Vec<f64>,
+    bbox: BBox,
+    first_refine: f64,
+    /// Radius step between two checks of the bins.
+    check_step: f64,
+    /// Radius from which subtrees in closed directions are skipped.
+    prune_from: f64,
+}
+
+impl Search<'_> {
+    /// The diamond survivors pq with q lexicographically after p = `p_idx`.
+    ///
+    /// Nearest-first search from p over the tree (Haas 2018 searches the same
+    /// way with exact dead sectors): every point r seen is a witness for the
+    /// angular bins around its direction ([`add_witness`]); a bin is *settled*
+    /// once the radius searched completely exceeds its kill distance on both
+    /// sides, or the bin leaves the bounding box, or its bisection by
+    /// [`interval_done`] succeeds. A subtree is skipped when its angular
+    /// extent only meets bins that need neither partners nor witnesses any
+    /// more, so the search follows the few open directions (along the
+    /// boundary) instead of scanning a whole disc. The search ends when every
+    /// partner bin is settled.
+    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) -> bool {
+        let tree = self.tree;
+        let pts = &tree.pts;
+        let p = pts[p_idx];
+        let theta = self.theta;
+        sc.left.fill(f64::INFINITY);
+        sc.right.fill(f64::INFINITY);
+        sc.seen.clear();
+        sc.heap.clear();
+        let bb = &self.bbox;
+        let to_boundary = (p.x - bb.x0)
+            .min(bb.x1 - p.x)
+            .min(p.y - bb.y0)
+            .min(bb.y1 - p.y);
+        let mut reach: Option<[f64; BINS]> = None;
+        let mut settled: u64 = !TARGET;
+        let mut needed: u64 = !0;
+        let mut searched = 0.0f64;
+        let mut next_refine = self.first_refine;
+        let mut next_check = 0.0f64;
+        sc.heap.push(Reverse((0, 0)));
+        while let Some(Reverse((d2, node))) = sc.heap.pop() {
+            let d = f64::from_bits(d2).sqrt();
+            if d > searched {
+                // Every point closer than d has been seen or lies in a skipped subtree.
+                searched = d;
+            }
+            if searched >= next_check {
+                // Checking costs O(bins): do it on a schedule of radii.
+                next_check = searched + self.check_step;
+                let refine_now = searched >= next_refine;
+                if refine_now {
+                    next_refine = searched * 4.0 / 3.0;
+                }
+                if reach.is_none() && searched > to_boundary {
+                    let mut r = [f64::INFINITY; BINS];
+                    for (b, rb) in r.iter_mut().enumerate() {
+                        if TARGET >> b & 1 == 1 {
+                            *rb = sector_reach(bb, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
+                        }
+                    }
+                    reach = Some(r);
+                }
+                // A bin once settled stays settled: reach is fixed and the
+                // kill distances only shrink as witnesses are added.
+                let mut open = !settled;
+                while open != 0 {
+                    let b = open.trailing_zeros() as usize;
+                    open &= open - 1;
+                    let ok = reach.is_some_and(|r| r[b] < searched)
+                        || sc.left[b].max(sc.right[b]) < searched
+                        || (refine_now && {
+                            let lo = b as f64 * BIN_W;
+                            sc.wit.clear();
+                            sc.wit.extend(
+                                sc.seen
+                                    .iter()
+                                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
+                                    .map(|s| (s.1, s.2)),
+                            );
+                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, theta, 4)
+                        });
+                    if ok {
+                        settled |= 1 << b;
+                    }
+                }
+                if settled == !0 {
+                    break;
+                }
+                if searched >= self.prune_from {
+                    needed = 0;
+                    let mut open = !settled;
+                    while open != 0 {
+                        let b = open.trailing_zeros() as usize;
+                        open &= open - 1;
+                        needed |= 1 << b;
+                        if sc.left[b] >= searched {
+                            needed |= SIDE_SPAN.rotate_left(b as u32);
+                        }
+                        if sc.right[b] >= searched {
+                            needed |= SIDE_SPAN.rotate_left(((b + BINS - 8) % BINS) as u32);
+                        }
+                    }
+                }
+            }
+            STAT[3].fetch_add(1, Relaxed);
+            let nd = &tree.nodes[node as usize];
+            if needed != !0 && d2 != 0 && node_bins(p, nd) & needed == 0 {
+                continue;
+            }
+            if nd.is_leaf() {
+                for k in nd.start as usize..nd.end as usize {
+                    if k != p_idx {
+                        let (phi, len) =
+                            add_witness(p, pts[k], theta, &self.factor, &mut sc.left, &mut sc.right);
+                        sc.seen.push((k as u32, phi, len));
+                    }
+                }
+            } else {
+                for c in [nd.first, nd.first + 1] {
+                    let dc = tree.nodes[c as usize].dist2(p);
+                    sc.heap.push(Reverse((dc.to_bits(), c)));
+                }
+            }
+        }
+        STAT[0].fetch_add(sc.seen.len() as u64, Relaxed);
+        STAT[1].fetch_add((searched * 1000.0) as u64, Relaxed);
+        // Partners not killed by the coarse bins, grouped per bin.
+        if sc.pending.len() != BINS {
+            sc.pending = vec![Vec::new(); BINS];
+        }
+        for v in sc.pending.iter_mut() {
+            v.clear();
+        }
+        for &(q_idx, ang, len) in &sc.seen {
+            let q = pts[q_idx as usize];
+            if (q.x, q.y) <= (p.x, p.y) {
+                continue;
+            }
+            let b = ((ang / BIN_W) as usize).min(BINS - 1);
+            let lo = b as f64 * BIN_W;
+            let hi = lo + BIN_W;
+            if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > sc.left[b].max(sc.right[b]) {
+                continue;
+            }
+            sc.pending[b].push((q_idx, ang, len));
+        }
+        let mut keep: Vec<u32> = Vec::new();
+        for b in 0..BINS {
+            let qs = &sc.pending[b];
+            if qs.is_empty() {
+                continue;
+            }
+            let lo = b as f64 * BIN_W;
+            keep.clear();
+            if qs.len() <= REFINE_MIN {
+                keep.extend(qs.iter().map(|q| q.0));
+            } else {
+                // Many pairs left in one bin (typically along the hull): refine
+                // the bin with the witnesses that can cover part of it.
+                let wit: Vec<(f64, f64)> = sc
+                    .seen
+                    .iter()
+                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
+                    .map(|s| (s.1, s.2))
+                    .collect();
+                refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
+            }
+            STAT[2].fetch_add(keep.len() as u64, Relaxed);
+            for &q_idx in &keep {
+                if survives_explicit(tree, p_idx, q_idx as usize, self.tan_t, theta) {
+                    out.push(Edge::new(p_idx as u32, q_idx));
+                }
+            }
+        }
+        to_boundary > self.first_refine
+    }
+}
+
+/// The bins that the directions from p into the box of `nd` meet (with a
+/// margin), as a mask; all bins if p is in the closed box.
+#[inline]
+fn node_bins(p: Point, nd: &Node) -> u64 {
+    if p.x >= nd.x0 && p.x <= nd.x1 && p.y >= nd.y0 && p.y <= nd.y1 {
+        return !0;
+    }
+    let (cx, cy) = (0.5 * (nd.x0 + nd.x1) - p.x, 0.5 * (nd.y0 + nd.y1) - p.y);
+    let c = cy.atan2(cx);
+    let r2 = 0.25 * ((nd.x1 - nd.x0).powi(2) + (nd.y1 - nd.y0).powi(2));
+    let d2 = cx * cx + cy * cy;
+    if d2 > 16.0 * r2 {
+        // Far box: its directions are within asin(r / d) <= (pi / 2) r / d of the centre's.
+        let half = 0.5 * PI * (r2 / d2).sqrt() * (1.0 + 1e-9);
+        return bin_span(c - half, c + half);
+    }
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for (x, y) in [(nd.x0, nd.y0), (nd.x1, nd.y0), (nd.x1, nd.y1), (nd.x0, nd.y1)] {
+        let a = wrap((y - p.y).atan2(x - p.x) - c);
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    bin_span(c + lo, c + hi)
+}
+
+/// The bins that the direction interval [lo, hi] meets (with a margin), as a mask.
+#[inline]
+fn bin_span(lo: f64, hi: f64) -> u64 {
+    let first = floor_i((lo - 1e-6) / BIN_W);
+    let last = floor_i((hi + 1e-6) / BIN_W);
+    let count = last - first + 1;
+    if count >= BINS as i64 {
+        return !0;
+    }
+    ((1u64 << count) - 1).rotate_left(first.rem_euclid(BINS as i64) as u32)
 }
 
 /// Record witness r for point p. On the left it lies strictly inside the
@@ -237,9 +407,12 @@ fn add_witness(
     // Left: bins [lo, lo + BIN_W] with phi - theta + eps <= lo, lo + BIN_W <= phi - eps.
     let first = ceil_i((phi - theta + ANG_EPS) / BIN_W);
     let last = floor_i((phi - ANG_EPS) / BIN_W) - 1;
+    // beta_max = phi - b * BIN_W; its offset in whole bins, floor(u - b),
+    // drops by one per bin.
+    let j0 = floor_i(u - first as f64);
+    let jmax = factor.len() as i64 - 1;
     for b in first..=last {
-        // beta_max = phi - b * BIN_W; its offset in whole bins:
-        let j = (floor_i(u - b as f64).max(0) as usize).min(factor.len() - 1);
+        let j = (j0 - (b - first)).clamp(0, jmax) as usize;
         let t = d * factor[j];
         let bb = b.rem_euclid(BINS as i64) as usize;
         if t < left[bb] {
@@ -249,9 +422,10 @@ fn add_witness(
     // Right: bins with phi + eps <= lo, lo + BIN_W <= phi + theta - eps.
     let first = ceil_i((phi + ANG_EPS) / BIN_W);
     let last = floor_i((phi + theta - ANG_EPS) / BIN_W) - 1;
+    // beta_max = (b + 1) * BIN_W - phi; floor((b + 1) - u) grows by one per bin.
+    let j0 = floor_i((first + 1) as f64 - u);
     for b in first..=last {
-        // beta_max = (b + 1) * BIN_W - phi.
-        let j = (floor_i((b + 1) as f64 - u).max(0) as usize).min(factor.len() - 1);
+        let j = (j0 + (b - first)).clamp(0, jmax) as usize;
         let t = d * factor[j];
         let bb = b.rem_euclid(BINS as i64) as usize;
         if t < right[bb] {
@@ -267,7 +441,7 @@ fn add_witness(
 /// boundary, where a whole bin cannot be covered by one witness).
 #[allow(clippy::too_many_arguments)]
 fn interval_done(
-    g: &PointGrid,
+    g: &BBox,
     p: Point,
     lo: f64,
     w: f64,
@@ -412,7 +586,7 @@ fn witness_factors(theta: f64) -> Vec<f64> {
 
 /// An upper bound on the distance from p to the farthest point of the grid's
 /// bounding box inside the angular sector [a0, a1] (p inside the box).
-fn sector_reach(g: &PointGrid, p: Point, a0: f64, a1: f64) -> f64 {
+fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
     let exit = |a: f64| -> f64 {
         let (c, s) = (a.cos(), a.sin());
         let mut t = f64::INFINITY;
@@ -446,40 +620,10 @@ fn sector_reach(g: &PointGrid, p: Point, a0: f64, a1: f64) -> f64 {
     r * (1.0 + 1e-6) + (g.x1 - g.x0 + g.y1 - g.y0) * 1e-12
 }
 
-/// Visit the points of the cells at Chebyshev distance exactly k from (cx, cy).
-fn for_ring(g: &PointGrid, cx: isize, cy: isize, k: isize, mut f: impl FnMut(u32)) {
-    let (nx, ny) = (g.nx as isize, g.ny as isize);
-    let mut visit = |ix: isize, iy: isize| {
-        if ix >= 0 && iy >= 0 && ix < nx && iy < ny {
-            for &i in g.cell_items(ix as usize, iy as usize) {
-                f(i);
-            }
-        }
-    };
-    if k == 0 {
-        visit(cx, cy);
-        return;
-    }
-    for ix in cx - k..=cx + k {
-        visit(ix, cy - k);
-        visit(ix, cy + k);
-    }
-    for iy in cy - k + 1..=cy + k - 1 {
-        visit(cx - k, iy);
-        visit(cx + k, iy);
-    }
-}
-
-/// The explicit diamond test of pq: false if pq passes through a point or if
-/// both triangles clearly contain a point.
-fn survives_explicit(
-    g: &PointGrid,
-    pts: &[Point],
-    p_idx: usize,
-    q_idx: usize,
-    tan_t: f64,
-    theta: f64,
-) -> bool {
+/// The explicit diamond test of pq (tree indices): false if pq passes
+/// through a point or if both triangles clearly contain a point.
+fn survives_explicit(t: &KdTree, p_idx: usize, q_idx: usize, tan_t: f64, theta: f64) -> bool {
+    let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
     let h = 0.5 * theta.tan() * 1.01;
@@ -488,13 +632,14 @@ fn survives_explicit(
     let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);
     let ly = p.y.min(q.y).min(my + oy).min(my - oy);
     let hy = p.y.max(q.y).max(my + oy).max(my - oy);
+    // Widen by a relative margin so that rounding never loses a point.
+    let (ex, ey) = ((hx - lx) * 1e-9, (hy - ly) * 1e-9);
     let mut left_full = false;
     let mut right_full = false;
-    let mut through = false;
-    g.for_each_in_box(lx, ly, hx, hy, |i| {
-        let i = i as usize;
-        if through || (left_full && right_full) || i == p_idx || i == q_idx {
-            return;
+    let dead = t.any_in_box(lx - ex, ly - ey, hx + ex, hy + ey, |i| {
+        STAT[4].fetch_add(1, Relaxed);
+        if i == p_idx || i == q_idx {
+            return false;
         }
         let r = pts[i];
         // Float filter first: only near-collinear points need the exact test.
@@ -502,16 +647,16 @@ fn survives_explicit(
         let scale =
             (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
         if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
-            through = true;
-            return;
+            return true;
         }
         if !left_full && clearly_in_left_triangle(p, q, r, tan_t) {
             left_full = true;
         } else if !right_full && clearly_in_left_triangle(q, p, r, tan_t) {
             right_full = true;
         }
+        left_full && right_full
     });
-    !(through || (left_full && right_full))
+    !dead
 }
 
 #[cfg(test)]

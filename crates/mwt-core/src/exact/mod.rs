@@ -17,6 +17,7 @@ pub mod empty_triangles;
 pub mod faces;
 pub mod graph;
 pub mod holes;
+pub mod kd_tree;
 pub mod lmt_skeleton;
 pub mod polygon_dp;
 pub mod precise;
@@ -37,6 +38,9 @@ pub struct ExactOptions {
     /// Seconds for the branch and bound on non-simple faces; `None` = no limit.
     pub time_limit: Option<f64>,
     pub candidates: CandidateMode,
+    /// Worker threads; 0 = every core in the affinity mask. The result does
+    /// not depend on it.
+    pub threads: usize,
 }
 
 impl Default for ExactOptions {
@@ -44,6 +48,7 @@ impl Default for ExactOptions {
         ExactOptions {
             time_limit: None,
             candidates: CandidateMode::Auto,
+            threads: 0,
         }
     }
 }
@@ -58,8 +63,21 @@ pub struct ExactSolution {
     pub skeleton: Vec<Edge>,
 }
 
-/// Solve the MWT of `ps` under weight `w`.
+/// Solve the MWT of `ps` under weight `w`, on `opt.threads` worker threads.
 pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<ExactSolution> {
+    let threads = if opt.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |t| t.get())
+    } else {
+        opt.threads
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| MwtError::Invalid(format!("cannot start {threads} worker threads: {e}")))?;
+    pool.install(|| solve_on_pool(ps, w, opt))
+}
+
+fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<ExactSolution> {
     if let Some(t) = opt.time_limit {
         if !(t.is_finite() && t >= 0.0) {
             return Err(MwtError::param(

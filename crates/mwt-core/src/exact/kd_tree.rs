@@ -1,0 +1,196 @@
+//! A static 2-d tree over a point set, for the exact solver's range and
+//! nearest-first searches. Built by median splits across the longer side of
+//! each node's box down to leaves of at most [`LEAF`] points; the points of a
+//! node are contiguous in [`KdTree::pts`], so the tree order is also a spatial
+//! order of the points (neighbours in the plane are neighbours in memory).
+//! Unlike a uniform grid it adapts to clustered inputs.
+
+use crate::points::Point;
+use std::cmp::Ordering;
+
+/// Most points in a leaf.
+pub const LEAF: usize = 8;
+
+/// One node: the tight box of its points and their range in tree order.
+#[derive(Debug, Clone, Copy)]
+pub struct Node {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+    pub start: u32,
+    pub end: u32,
+    /// Index of the first child (the second is `first + 1`); 0 for a leaf.
+    pub first: u32,
+}
+
+impl Node {
+    #[inline]
+    pub fn is_leaf(&self) -> bool {
+        self.first == 0
+    }
+    /// Squared distance from `p` to the box (0 inside).
+    #[inline]
+    pub fn dist2(&self, p: Point) -> f64 {
+        let dx = (self.x0 - p.x).max(p.x - self.x1).max(0.0);
+        let dy = (self.y0 - p.y).max(p.y - self.y1).max(0.0);
+        dx * dx + dy * dy
+    }
+    #[inline]
+    fn meets(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> bool {
+        self.x0 <= hx && lx <= self.x1 && self.y0 <= hy && ly <= self.y1
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct KdTree {
+    /// The points in tree order.
+    pub pts: Vec<Point>,
+    /// `order[k]` = input index of `pts[k]`.
+    pub order: Vec<u32>,
+    /// Node 0 is the root.
+    pub nodes: Vec<Node>,
+}
+
+impl KdTree {
+    pub fn new(input: &[Point]) -> Self {
+        let mut order: Vec<u32> = (0..input.len() as u32).collect();
+        let mut nodes = vec![Node {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 0.0,
+            y1: 0.0,
+            start: 0,
+            end: input.len() as u32,
+            first: 0,
+        }];
+        // Breadth-first: children are appended in pairs.
+        let mut k = 0;
+        while k < nodes.len() {
+            let (s, e) = (nodes[k].start as usize, nodes[k].end as usize);
+            let slice = &mut order[s..e];
+            let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+            for &i in slice.iter() {
+                let p = input[i as usize];
+                x0 = x0.min(p.x);
+                y0 = y0.min(p.y);
+                x1 = x1.max(p.x);
+                y1 = y1.max(p.y);
+            }
+            let node = &mut nodes[k];
+            (node.x0, node.y0, node.x1, node.y1) = (x0, y0, x1, y1);
+            if e - s > LEAF {
+                let by_x = x1 - x0 >= y1 - y0;
+                // Total order (coordinate, other coordinate, index): deterministic.
+                let key = |&a: &u32, &b: &u32| -> Ordering {
+                    let (p, q) = (input[a as usize], input[b as usize]);
+                    let (pa, qa) = if by_x { (p.x, q.x) } else { (p.y, q.y) };
+                    let (pb, qb) = if by_x { (p.y, q.y) } else { (p.x, q.x) };
+                    pa.total_cmp(&qa)
+                        .then(pb.total_cmp(&qb))
+                        .then(a.cmp(&b))
+                };
+                let mid = (e - s) / 2;
+                slice.select_nth_unstable_by(mid, key);
+                let first = nodes.len() as u32;
+                nodes[k].first = first;
+                for (a, b) in [(s, s + mid), (s + mid, e)] {
+                    nodes.push(Node {
+                        x0: 0.0,
+                        y0: 0.0,
+                        x1: 0.0,
+                        y1: 0.0,
+                        start: a as u32,
+                        end: b as u32,
+                        first: 0,
+                    });
+                }
+            }
+            k += 1;
+        }
+        let pts = order.iter().map(|&i| input[i as usize]).collect();
+        KdTree { pts, order, nodes }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pts.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.pts.is_empty()
+    }
+
+    /// Calls `f(k)` (tree index) for every point in the closed box
+    /// [lx, hx] x [ly, hy] until `f` returns true (then stops and returns true).
+    pub fn any_in_box(
+        &self,
+        lx: f64,
+        ly: f64,
+        hx: f64,
+        hy: f64,
+        mut f: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let nd = &self.nodes[stack[top] as usize];
+            if !nd.meets(lx, ly, hx, hy) {
+                continue;
+            }
+            if nd.is_leaf() {
+                for k in nd.start as usize..nd.end as usize {
+                    let p = self.pts[k];
+                    if p.x >= lx && p.x <= hx && p.y >= ly && p.y <= hy && f(k) {
+                        return true;
+                    }
+                }
+            } else {
+                stack[top] = nd.first + 1;
+                stack[top + 1] = nd.first;
+                top += 2;
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::uniform;
+
+    #[test]
+    fn box_query_finds_exactly_the_points_in_the_box() {
+        let ps = uniform(500, 3);
+        let t = KdTree::new(ps.points());
+        let mut sorted = t.order.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..500).collect::<Vec<u32>>());
+        for (lx, ly, hx, hy) in [(0.1, 0.2, 0.4, 0.9), (0.0, 0.0, 1.0, 1.0), (0.5, 0.5, 0.5, 0.5)] {
+            let (lx, ly, hx, hy) = (lx * 1000.0, ly * 1000.0, hx * 1000.0, hy * 1000.0);
+            let mut got = Vec::new();
+            t.any_in_box(lx, ly, hx, hy, |k| {
+                got.push(t.order[k]);
+                false
+            });
+            got.sort_unstable();
+            let want: Vec<u32> = (0..500u32)
+                .filter(|&i| {
+                    let p = ps.p(i as usize);
+                    p.x >= lx && p.x <= hx && p.y >= ly && p.y <= hy
+                })
+                .collect();
+            assert_eq!(got, want);
+        }
+        // Leaves are small and the boxes contain their points.
+        for nd in &t.nodes {
+            if nd.is_leaf() {
+                assert!((nd.end - nd.start) as usize <= LEAF);
+            }
+            for k in nd.start..nd.end {
+                let p = t.pts[k as usize];
+                assert!(p.x >= nd.x0 && p.x <= nd.x1 && p.y >= nd.y0 && p.y <= nd.y1);
+            }
+        }
+    }
+}

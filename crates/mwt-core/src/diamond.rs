@@ -108,7 +108,7 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
         tan_t: theta.tan(),
         factor: witness_factors(theta),
         bbox,
-        first_refine: 8.0 * spacing,
+        first_refine: if std::env::var("NOREF").is_ok() { f64::INFINITY } else { 8.0 * spacing },
         check_step: 0.25 * spacing,
         prune_from: 3.0 * spacing,
     };
@@ -621,42 +621,103 @@ fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
 }
 
 /// The explicit diamond test of pq (tree indices): false if pq passes
-/// through a point or if both triangles clearly contain a point.
+/// through a point or if both triangles clearly contain a point. Each side
+/// is searched over the tree nodes that meet its (slightly enlarged)
+/// triangle, so a long edge costs the points near its diamond, not those of
+/// the diamond's bounding box.
 fn survives_explicit(t: &KdTree, p_idx: usize, q_idx: usize, tan_t: f64, theta: f64) -> bool {
     let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
+    // Apex offset of the triangle on the left of p->q, 1 % higher than the diamond's.
     let h = 0.5 * theta.tan() * 1.01;
     let (ox, oy) = (-(q.y - p.y) * h, (q.x - p.x) * h);
-    let lx = p.x.min(q.x).min(mx + ox).min(mx - ox);
-    let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);
-    let ly = p.y.min(q.y).min(my + oy).min(my - oy);
-    let hy = p.y.max(q.y).max(my + oy).max(my - oy);
-    // Widen by a relative margin so that rounding never loses a point.
-    let (ex, ey) = ((hx - lx) * 1e-9, (hy - ly) * 1e-9);
-    let mut left_full = false;
-    let mut right_full = false;
-    let dead = t.any_in_box(lx - ex, ly - ey, hx + ex, hy + ey, |i| {
-        STAT[4].fetch_add(1, Relaxed);
-        if i == p_idx || i == q_idx {
+    let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
+    let ends = (p_idx, q_idx);
+    match scan_side(t, ends, p, q, Point::new(mx + ox, my + oy), tan_t, eps) {
+        Side::Through => false,
+        // The left triangle is empty; its scan saw every point of the
+        // segment pq (the segment is a side of it) and found none.
+        Side::Empty => true,
+        Side::Full => scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty,
+    }
+}
+
+#[derive(PartialEq, Eq)]
+enum Side {
+    /// A point lies on the open segment pq.
+    Through,
+    /// A point lies clearly inside the triangle.
+    Full,
+    /// Neither.
+    Empty,
+}
+
+/// Scan the triangle a, b, apex (ccw) on the left of a->b, where {a, b} are
+/// the points `ends` of the pair, over the tree nodes that meet it.
+fn scan_side(
+    t: &KdTree,
+    ends: (usize, usize),
+    a: Point,
+    b: Point,
+    apex: Point,
+    tan_t: f64,
+    eps: f64,
+) -> Side {
+    let pts = &t.pts;
+    let tri = [a, b, apex];
+    let mut through = false;
+    let hit = t.any_in_nodes(
+        |nd| box_meets_triangle(nd, &tri, eps),
+        |i| {
+            if i == ends.0 || i == ends.1 {
+                return false;
+            }
+            let r = pts[i];
+            // Float filter first: only near-collinear points need the exact test.
+            let cross = (b.x - a.x) * (r.y - a.y) - (b.y - a.y) * (r.x - a.x);
+            let sc =
+                (b.x - a.x).abs().max((b.y - a.y).abs()) * (r.x - a.x).abs().max((r.y - a.y).abs());
+            if cross.abs() <= 1e-12 * sc && point_in_segment_interior(a, b, r) {
+                through = true;
+                return true;
+            }
+            clearly_in_left_triangle(a, b, r, tan_t)
+        },
+    );
+    match (hit, through) {
+        (_, true) => Side::Through,
+        (true, false) => Side::Full,
+        (false, false) => Side::Empty,
+    }
+}
+
+/// Can the box of `nd` meet the ccw triangle `tri` (grown by `eps`)? A
+/// separating-axis test: false only if the box lies beyond one of the
+/// triangle's sides or outside its bounding box.
+#[inline]
+fn box_meets_triangle(nd: &Node, tri: &[Point; 3], eps: f64) -> bool {
+    let lx = tri[0].x.min(tri[1].x).min(tri[2].x) - eps;
+    let hx = tri[0].x.max(tri[1].x).max(tri[2].x) + eps;
+    let ly = tri[0].y.min(tri[1].y).min(tri[2].y) - eps;
+    let hy = tri[0].y.max(tri[1].y).max(tri[2].y) + eps;
+    if nd.x0 > hx || nd.x1 < lx || nd.y0 > hy || nd.y1 < ly {
+        return false;
+    }
+    for k in 0..3 {
+        let (u, v) = (tri[k], tri[(k + 1) % 3]);
+        let (ex, ey) = (v.x - u.x, v.y - u.y);
+        let len = ex.abs() + ey.abs();
+        // Largest of cross(e, c - u) over the corners c: the box is outside
+        // if even that is below -eps * len (all corners strictly right of u->v).
+        let cx = if ey < 0.0 { nd.x1 } else { nd.x0 };
+        let cy = if ex > 0.0 { nd.y1 } else { nd.y0 };
+        let best = ex * (cy - u.y) - ey * (cx - u.x);
+        if best < -eps * len {
             return false;
         }
-        let r = pts[i];
-        // Float filter first: only near-collinear points need the exact test.
-        let cross = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
-        let scale =
-            (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
-        if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
-            return true;
-        }
-        if !left_full && clearly_in_left_triangle(p, q, r, tan_t) {
-            left_full = true;
-        } else if !right_full && clearly_in_left_triangle(q, p, r, tan_t) {
-            right_full = true;
-        }
-        left_full && right_full
-    });
-    !dead
+    }
+    true
 }
 
 #[cfg(test)]

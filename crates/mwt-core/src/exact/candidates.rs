@@ -8,10 +8,13 @@
 //!   contains those). Quadratic in memory, hence the limit
 //!   [`MAX_ALL_PAIRS_N`].
 
-use crate::diamond::diamond_candidates;
+use super::kd_tree::KdTree;
+use crate::diamond::{diamond_in_tree, DIAMOND_ANGLE};
 use crate::error::{MwtError, MwtResult};
+use crate::hull::convex_hull;
 use crate::point_grid::PointGrid;
-use crate::points::{Edge, PointSet};
+use crate::points::{Edge, Point, PointSet};
+use rayon::prelude::*;
 use crate::predicates::point_in_segment_interior;
 use crate::weight::Weight;
 
@@ -43,10 +46,41 @@ impl CandidateMode {
 
 /// The candidate edges, sorted by index pair.
 pub fn candidate_edges(ps: &PointSet, w: Weight, mode: CandidateMode) -> MwtResult<Vec<Edge>> {
+    let tree = KdTree::new(ps.points());
+    let hull: Vec<usize> = convex_hull(ps);
+    let mut rank = vec![0u32; ps.len()];
+    for (k, &i) in tree.order.iter().enumerate() {
+        rank[i as usize] = k as u32;
+    }
+    let hull: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
+    let mut out = candidate_edges_in_tree(&tree, &hull, w, mode)?;
+    for e in out.iter_mut() {
+        *e = Edge::new(tree.order[e.a()], tree.order[e.b()]);
+    }
+    out.sort_unstable();
+    Ok(out)
+}
+
+/// The candidate edges in the indices of `tree` (whose points are the input
+/// in tree order), sorted; `hull` is the convex hull in those indices.
+pub fn candidate_edges_in_tree(
+    tree: &KdTree,
+    hull: &[usize],
+    w: Weight,
+    mode: CandidateMode,
+) -> MwtResult<Vec<Edge>> {
     match (w, mode) {
-        (Weight::Euclidean, CandidateMode::Auto) => Ok(diamond_candidates(ps)),
+        (Weight::Euclidean, CandidateMode::Auto) => {
+            let mut out = diamond_in_tree(tree, DIAMOND_ANGLE);
+            for i in 0..hull.len() {
+                out.push(Edge::new(hull[i] as u32, hull[(i + 1) % hull.len()] as u32));
+            }
+            out.par_sort_unstable();
+            out.dedup();
+            Ok(out)
+        }
         _ => {
-            let n = ps.len();
+            let n = tree.len();
             if n > MAX_ALL_PAIRS_N {
                 return Err(MwtError::param(
                     "candidates",
@@ -55,14 +89,18 @@ pub fn candidate_edges(ps: &PointSet, w: Weight, mode: CandidateMode) -> MwtResu
                     ),
                 ));
             }
-            Ok(all_pairs(ps))
+            Ok(all_pairs_of(&tree.pts))
         }
     }
 }
 
 /// All pairs whose open segment contains no input point.
 pub fn all_pairs(ps: &PointSet) -> Vec<Edge> {
-    let pts = ps.points();
+    all_pairs_of(ps.points())
+}
+
+/// All pairs of `pts` whose open segment contains no point of `pts`.
+pub fn all_pairs_of(pts: &[Point]) -> Vec<Edge> {
     let n = pts.len();
     let grid = PointGrid::new(pts, 2.0);
     let mut out = Vec::with_capacity(n * (n - 1) / 2);

@@ -8,6 +8,7 @@ use super::graph::CandidateGraph;
 use crate::point_grid::PointGrid;
 use crate::points::Point;
 use crate::predicates::orient;
+use rayon::prelude::*;
 use std::cmp::Ordering;
 
 #[derive(Debug, Clone)]
@@ -22,33 +23,49 @@ pub struct EmptyTriangles {
 }
 
 impl EmptyTriangles {
+    /// The triangles are listed in the order of their smallest-index edge
+    /// (the same order whatever the number of threads).
     pub fn build(pts: &[Point], g: &CandidateGraph, grid: &PointGrid) -> Self {
-        let mut verts = Vec::new();
-        let mut sides = Vec::new();
-        for (e_ab, e) in g.edges.iter().enumerate() {
-            let (a, b) = (e.a(), e.b());
-            for &(c, e_ac) in g.neighbours(a) {
-                let c = c as usize;
-                if c <= b {
-                    continue;
+        const CHUNK: usize = 1024;
+        let m = g.edges.len();
+        let parts: Vec<(Vec<[u32; 3]>, Vec<[u32; 3]>)> = (0..m.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let (mut verts, mut sides) = (Vec::new(), Vec::new());
+                for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
+                    let e = g.edges[e_ab];
+                    let (a, b) = (e.a(), e.b());
+                    for &(c, e_ac) in g.neighbours(a) {
+                        let c = c as usize;
+                        if c <= b {
+                            continue;
+                        }
+                        let Some(e_bc) = g.edge_id(b, c) else {
+                            continue;
+                        };
+                        let o = orient(pts[a], pts[b], pts[c]);
+                        let (tri, sd) = match o {
+                            Ordering::Equal => continue,
+                            Ordering::Greater => ([a, b, c], [e_ab as u32, e_bc, e_ac]),
+                            Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab as u32]),
+                        };
+                        if is_empty(pts, grid, tri) {
+                            verts.push([tri[0] as u32, tri[1] as u32, tri[2] as u32]);
+                            sides.push(sd);
+                        }
+                    }
                 }
-                let Some(e_bc) = g.edge_id(b, c) else {
-                    continue;
-                };
-                let o = orient(pts[a], pts[b], pts[c]);
-                let (tri, sd) = match o {
-                    Ordering::Equal => continue,
-                    Ordering::Greater => ([a, b, c], [e_ab as u32, e_bc, e_ac]),
-                    Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab as u32]),
-                };
-                if is_empty(pts, grid, tri) {
-                    verts.push([tri[0] as u32, tri[1] as u32, tri[2] as u32]);
-                    sides.push(sd);
-                }
-            }
+                (verts, sides)
+            })
+            .collect();
+        let total: usize = parts.iter().map(|p| p.0.len()).sum();
+        let mut verts = Vec::with_capacity(total);
+        let mut sides = Vec::with_capacity(total);
+        for (v, s) in parts {
+            verts.extend(v);
+            sides.extend(s);
         }
         // Side lists.
-        let m = g.edges.len();
         let mut start = vec![0u32; 2 * m + 1];
         let side_of = |t: usize, k: usize| -> usize {
             let e = sides[t][k] as usize;

@@ -119,6 +119,38 @@ impl KdTree {
         self.pts.is_empty()
     }
 
+    /// Calls `f(k)` (tree index) for the points of every leaf whose box
+    /// `keep` accepts (`keep` must accept every node holding a point of
+    /// interest; a node it rejects is skipped with its subtree), until `f`
+    /// returns true (then stops and returns true).
+    pub fn any_in_nodes(
+        &self,
+        mut keep: impl FnMut(&Node) -> bool,
+        mut f: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let nd = &self.nodes[stack[top] as usize];
+            if !keep(nd) {
+                continue;
+            }
+            if nd.is_leaf() {
+                for k in nd.start as usize..nd.end as usize {
+                    if f(k) {
+                        return true;
+                    }
+                }
+            } else {
+                stack[top] = nd.first + 1;
+                stack[top + 1] = nd.first;
+                top += 2;
+            }
+        }
+        false
+    }
+
     /// Calls `f(k)` (tree index) for every point in the closed box
     /// [lx, hx] x [ly, hy] until `f` returns true (then stops and returns true).
     pub fn any_in_box(

@@ -21,6 +21,7 @@ use super::graph::CandidateGraph;
 use crate::point_grid::PointGrid;
 use crate::points::{Edge, Point};
 use crate::predicates::{orient, segment_relation, SegmentRelation};
+use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// State of the candidate edges after the elimination loop.
@@ -45,42 +46,62 @@ pub fn lmt_skeleton(
 ) -> Skeleton {
     let m = g.edges.len();
     let mut alive = vec![true; m];
-    let mut queued = vec![true; m];
-    let mut stack: Vec<u32> = (0..m as u32).rev().collect();
+    let mut queued = vec![false; m];
     // Cached supporting pair (left triangle, right triangle) per edge.
     let mut support: Vec<(u32, u32)> = vec![(u32::MAX, u32::MAX); m];
     let tri_alive = |alive: &[bool], t: u32| -> bool {
         tris.sides[t as usize].iter().all(|&s| alive[s as usize])
     };
     let mut checks = 0usize;
-    while let Some(e) = stack.pop() {
-        let e = e as usize;
-        queued[e] = false;
-        if !alive[e] || fixed[e] {
-            continue;
+    // Rounds: every queued edge is checked against the alive set at the
+    // start of the round (in parallel), then the unsupported ones are
+    // eliminated together and the other sides of their triangles queued.
+    // An edge without support w.r.t. a superset of the final alive set has
+    // none w.r.t. the final set, so this reaches the same (unique, greatest)
+    // fixed point as the one-at-a-time worklist, whatever the thread count.
+    let mut round: Vec<u32> = (0..m as u32).filter(|&e| !fixed[e as usize]).collect();
+    while !round.is_empty() {
+        let outcome: Vec<(Option<(u32, u32)>, bool)> = round
+            .par_iter()
+            .with_min_len(256)
+            .map(|&e| {
+                let e = e as usize;
+                let (t1, t2) = support[e];
+                if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
+                    return (Some((t1, t2)), false);
+                }
+                (find_support(pts, g, tris, &alive, e), true)
+            })
+            .collect();
+        let mut dead = Vec::new();
+        for (&e, (out, checked)) in round.iter().zip(&outcome) {
+            let e = e as usize;
+            queued[e] = false;
+            checks += usize::from(*checked);
+            match out {
+                Some(pair) => support[e] = *pair,
+                None => {
+                    alive[e] = false;
+                    dead.push(e);
+                }
+            }
         }
-        let (t1, t2) = support[e];
-        if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
-            continue;
-        }
-        checks += 1;
-        match find_support(pts, g, tris, &alive, e) {
-            Some(pair) => support[e] = pair,
-            None => {
-                alive[e] = false;
-                for side in 0..2 {
-                    for &t in tris.on_side(e, side) {
-                        for &s in &tris.sides[t as usize] {
-                            let s = s as usize;
-                            if s != e && alive[s] && !queued[s] && !fixed[s] {
-                                queued[s] = true;
-                                stack.push(s as u32);
-                            }
+        let mut next = Vec::new();
+        for &e in &dead {
+            for side in 0..2 {
+                for &t in tris.on_side(e, side) {
+                    for &s in &tris.sides[t as usize] {
+                        let s = s as usize;
+                        if alive[s] && !queued[s] && !fixed[s] {
+                            queued[s] = true;
+                            next.push(s as u32);
                         }
                     }
                 }
             }
         }
+        next.sort_unstable();
+        round = next;
     }
     let certain = uncrossed(pts, &g.edges, &alive, grid);
     Skeleton {
@@ -161,39 +182,44 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &PointGrid
             });
         }
     }
-    let mut crossed = vec![false; m];
-    let mut stamp = vec![u32::MAX; m];
-    for (id, e) in edges.iter().enumerate() {
-        if !alive[id] {
-            continue;
-        }
-        for_each_cell_under(pts, grid, e, |c| {
-            for &f in &items[start[c] as usize..start[c + 1] as usize] {
-                let fu = f as usize;
-                if fu <= id || stamp[fu] == id as u32 {
-                    continue;
-                }
-                stamp[fu] = id as u32;
-                if crossed[id] && crossed[fu] {
-                    continue;
-                }
-                let o = edges[fu];
-                let rel = segment_relation(
-                    (e.a(), pts[e.a()]),
-                    (e.b(), pts[e.b()]),
-                    (o.a(), pts[o.a()]),
-                    (o.b(), pts[o.b()]),
-                );
-                if matches!(
-                    rel,
-                    SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                ) {
-                    crossed[id] = true;
-                    crossed[fu] = true;
-                }
+    // Each alive edge looks for a crossing alive edge in its cells (in parallel).
+    let crossed: Vec<bool> = (0..m)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|id| {
+            if !alive[id] {
+                return false;
             }
-        });
-    }
+            let e = &edges[id];
+            let mut hit = false;
+            for_each_cell_under(pts, grid, e, |c| {
+                if hit {
+                    return;
+                }
+                for &f in &items[start[c] as usize..start[c + 1] as usize] {
+                    let fu = f as usize;
+                    if fu == id {
+                        continue;
+                    }
+                    let o = edges[fu];
+                    let rel = segment_relation(
+                        (e.a(), pts[e.a()]),
+                        (e.b(), pts[e.b()]),
+                        (o.a(), pts[o.a()]),
+                        (o.b(), pts[o.b()]),
+                    );
+                    if matches!(
+                        rel,
+                        SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                    ) {
+                        hit = true;
+                        return;
+                    }
+                }
+            });
+            hit
+        })
+        .collect();
     (0..m).map(|e| alive[e] && !crossed[e]).collect()
 }
 

@@ -27,7 +27,9 @@ use crate::hull::convex_hull;
 use crate::point_grid::PointGrid;
 use crate::points::{Edge, PointSet};
 use crate::weight::{total_weight, Weight};
-use candidates::{candidate_edges, CandidateMode};
+use candidates::{candidate_edges_in_tree, CandidateMode};
+use kd_tree::KdTree;
+use rayon::prelude::*;
 pub use certificate::Certificate;
 use precise::{weight_dd, Dd};
 use std::time::{Duration, Instant};
@@ -92,36 +94,55 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let n = pts.len();
     let mut cert = Certificate::default();
 
-    let cand = candidate_edges(ps, w, opt.candidates)?;
+    // Phases 1-3 run on the points in the 2-d tree's spatial order (memory
+    // locality); their results are sets (candidates, empty triangles) or the
+    // unique fixed point of the elimination (LMT), so they do not depend on
+    // the numbering. The faces are solved in the input numbering, as before.
+    let tree = KdTree::new(pts);
+    let order = &tree.order;
+    let mut rank = vec![0u32; n];
+    for (k, &i) in order.iter().enumerate() {
+        rank[i as usize] = k as u32;
+    }
+    let hull = convex_hull(ps);
+    let hull_t: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
+    let spts = &tree.pts;
+    let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
-    let grid = PointGrid::new(pts, 2.0);
+    let grid = PointGrid::new(spts, 2.0);
     let g = graph::CandidateGraph::new(n, cand);
-    let tris = empty_triangles::EmptyTriangles::build(pts, &g, &grid);
+    let tris = empty_triangles::EmptyTriangles::build(spts, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
 
-    let hull = convex_hull(ps);
     let mut fixed = vec![false; g.edges.len()];
-    for i in 0..hull.len() {
-        let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
-        let id = g
-            .edge_id(a, b)
-            .ok_or_else(|| MwtError::Invalid(format!("hull edge ({a}, {b}) is not a candidate")))?;
+    for i in 0..hull_t.len() {
+        let (a, b) = (hull_t[i], hull_t[(i + 1) % hull_t.len()]);
+        let id = g.edge_id(a, b).ok_or_else(|| {
+            MwtError::Invalid(format!(
+                "hull edge ({}, {}) is not a candidate",
+                order[a], order[b]
+            ))
+        })?;
         fixed[id as usize] = true;
     }
-    let sk = lmt_skeleton::lmt_skeleton(pts, &g, &tris, &fixed, &grid);
+    let sk = lmt_skeleton::lmt_skeleton(spts, &g, &tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
-    let certain: Vec<Edge> = (0..g.edges.len())
+    let to_input = |e: usize| Edge::new(order[g.edges[e].a()], order[g.edges[e].b()]);
+    let mut certain: Vec<Edge> = (0..g.edges.len())
         .filter(|&e| sk.certain[e])
-        .map(|e| g.edges[e])
+        .map(to_input)
         .collect();
-    let optional: Vec<Edge> = (0..g.edges.len())
+    let mut optional: Vec<Edge> = (0..g.edges.len())
         .filter(|&e| sk.alive[e] && !sk.certain[e])
-        .map(|e| g.edges[e])
+        .map(to_input)
         .collect();
+    certain.par_sort_unstable();
+    optional.par_sort_unstable();
     cert.alive_edges = certain.len() + optional.len();
     cert.skeleton_edges = certain.len();
+    drop((tris, g, grid, tree, rank));
     let t3 = Instant::now();
 
     let faces =
@@ -174,6 +195,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let t4 = Instant::now();
     edges.sort_unstable();
     let expected = 3 * n - 3 - hull.len();
+    let grid = PointGrid::new(pts, 2.0);
     certificate::check_triangulation(pts, &edges, expected, &grid).map_err(MwtError::Invalid)?;
     let weight = total_weight(pts, &edges, w);
     let lb = lower.to_f64().min(weight);

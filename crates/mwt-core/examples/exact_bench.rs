@@ -56,18 +56,6 @@ fn main() {
         threads,
         ..Default::default()
     };
-    if std::env::var("MWT_ONLY_CANDIDATES").is_ok() {
-        let t = Instant::now();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().unwrap();
-        let c = pool.install(|| mwt_core::diamond::diamond_candidates(&ps));
-        println!("candidates {} in {:.3} s, hash {:016x}", c.len(), t.elapsed().as_secs_f64(), edge_set_hash(&c));
-    if std::env::var("MWT_STAT").is_ok() {
-            let n = ps.len() as f64;
-            let st: Vec<f64> = mwt_core::diamond::STAT.iter().map(|a| a.load(std::sync::atomic::Ordering::Relaxed) as f64 / n).collect();
-            eprintln!("per point: seen {:.1} radius {:.3} explicit pairs {:.2} nodes popped {:.1} explicit pts {:.1}; interior us/pt {:.2} boundary points {:.0} (us/pt {:.1})", st[0], st[1]/1000.0, st[2], st[3], st[4], st[5]/1000.0 * n / (n - st[7]*n), st[7]*n, st[6] / st[7] / 1000.0);
-        }
-            return;
-    }
     let t = Instant::now();
     let sol = solve_exact(&ps, w, &opt).unwrap_or_else(|e| {
         eprintln!("{e}");

@@ -25,16 +25,13 @@
 
 use crate::exact::kd_tree::{KdTree, Node};
 use crate::hull::hull_edges;
+use crate::point_grid::PointGrid;
 use crate::points::{BBox, Edge, Point, PointSet};
 use crate::predicates::point_in_segment_interior;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::f64::consts::PI;
-use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
-#[allow(clippy::declare_interior_mutable_const)]
-const Z: AtomicU64 = AtomicU64::new(0);
-pub static STAT: [AtomicU64; 8] = [Z; 8];
 
 /// Base angle of the diamond test (Drysdale, McElfresh & Snoeyink): pi/4.6.
 pub const DIAMOND_ANGLE: f64 = PI / 4.6;
@@ -104,11 +101,12 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
     let spacing = (w * h / n as f64).sqrt();
     let search = Search {
         tree,
+        grid: PointGrid::new(&tree.pts, 1.0),
         theta,
         tan_t: theta.tan(),
         factor: witness_factors(theta),
         bbox,
-        first_refine: if std::env::var("NOREF").is_ok() { f64::INFINITY } else { 8.0 * spacing },
+        first_refine: 8.0 * spacing,
         check_step: 0.25 * spacing,
         prune_from: 3.0 * spacing,
     };
@@ -118,11 +116,7 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
         .map_init(Scratch::default, |sc, c| {
             let mut out = Vec::new();
             for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let t0 = std::time::Instant::now();
-                let inner = search.point(p, sc, &mut out);
-                let ns = t0.elapsed().as_nanos() as u64;
-                STAT[if inner { 5 } else { 6 }].fetch_add(ns, Relaxed);
-                if !inner { STAT[7].fetch_add(1, Relaxed); }
+                search.point(p, sc, &mut out);
             }
             out
         })
@@ -163,6 +157,8 @@ impl Default for Scratch {
 
 struct Search<'a> {
     tree: &'a KdTree,
+    /// Grid over the same points, for the explicit test of short pairs.
+    grid: PointGrid,
     theta: f64,
     tan_t: f64,
     factor: Vec<f64>,
@@ -187,7 +183,7 @@ impl Search<'_> {
     /// more, so the search follows the few open directions (along the
     /// boundary) instead of scanning a whole disc. The search ends when every
     /// partner bin is settled.
-    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) -> bool {
+    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) {
         let tree = self.tree;
         let pts = &tree.pts;
         let p = pts[p_idx];
@@ -272,7 +268,6 @@ impl Search<'_> {
                     }
                 }
             }
-            STAT[3].fetch_add(1, Relaxed);
             let nd = &tree.nodes[node as usize];
             if needed != !0 && d2 != 0 && node_bins(p, nd) & needed == 0 {
                 continue;
@@ -292,8 +287,6 @@ impl Search<'_> {
                 }
             }
         }
-        STAT[0].fetch_add(sc.seen.len() as u64, Relaxed);
-        STAT[1].fetch_add((searched * 1000.0) as u64, Relaxed);
         // Partners not killed by the coarse bins, grouped per bin.
         if sc.pending.len() != BINS {
             sc.pending = vec![Vec::new(); BINS];
@@ -335,14 +328,12 @@ impl Search<'_> {
                     .collect();
                 refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
             }
-            STAT[2].fetch_add(keep.len() as u64, Relaxed);
             for &q_idx in &keep {
-                if survives_explicit(tree, p_idx, q_idx as usize, self.tan_t, theta) {
+                if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, theta) {
                     out.push(Edge::new(p_idx as u32, q_idx));
                 }
             }
         }
-        to_boundary > self.first_refine
     }
 }
 
@@ -625,13 +616,28 @@ fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
 /// is searched over the tree nodes that meet its (slightly enlarged)
 /// triangle, so a long edge costs the points near its diamond, not those of
 /// the diamond's bounding box.
-fn survives_explicit(t: &KdTree, p_idx: usize, q_idx: usize, tan_t: f64, theta: f64) -> bool {
+fn survives_explicit(
+    t: &KdTree,
+    grid: &PointGrid,
+    p_idx: usize,
+    q_idx: usize,
+    tan_t: f64,
+    theta: f64,
+) -> bool {
     let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
     // Apex offset of the triangle on the left of p->q, 1 % higher than the diamond's.
     let h = 0.5 * theta.tan() * 1.01;
     let (ox, oy) = (-(q.y - p.y) * h, (q.x - p.x) * h);
+    let lx = p.x.min(q.x).min(mx + ox).min(mx - ox);
+    let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);
+    let ly = p.y.min(q.y).min(my + oy).min(my - oy);
+    let hy = p.y.max(q.y).max(my + oy).max(my - oy);
+    if (hx - lx) * (hy - ly) <= 64.0 * grid.cx * grid.cy {
+        // Short pair: the grid cells under the diamond's box.
+        return survives_in_box(grid, pts, p_idx, q_idx, tan_t, (lx, ly, hx, hy));
+    }
     let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
     let ends = (p_idx, q_idx);
     match scan_side(t, ends, p, q, Point::new(mx + ox, my + oy), tan_t, eps) {
@@ -641,6 +647,42 @@ fn survives_explicit(t: &KdTree, p_idx: usize, q_idx: usize, tan_t: f64, theta: 
         Side::Empty => true,
         Side::Full => scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty,
     }
+}
+
+/// The explicit test over the grid cells under the diamond's box `bx`.
+fn survives_in_box(
+    g: &PointGrid,
+    pts: &[Point],
+    p_idx: usize,
+    q_idx: usize,
+    tan_t: f64,
+    bx: (f64, f64, f64, f64),
+) -> bool {
+    let (p, q) = (pts[p_idx], pts[q_idx]);
+    let mut left_full = false;
+    let mut right_full = false;
+    let mut through = false;
+    g.for_each_in_box(bx.0, bx.1, bx.2, bx.3, |i| {
+        let i = i as usize;
+        if through || (left_full && right_full) || i == p_idx || i == q_idx {
+            return;
+        }
+        let r = pts[i];
+        // Float filter first: only near-collinear points need the exact test.
+        let cross = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+        let scale =
+            (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
+        if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
+            through = true;
+            return;
+        }
+        if !left_full && clearly_in_left_triangle(p, q, r, tan_t) {
+            left_full = true;
+        } else if !right_full && clearly_in_left_triangle(q, p, r, tan_t) {
+            right_full = true;
+        }
+    });
+    !(through || (left_full && right_full))
 }
 
 #[derive(PartialEq, Eq)]
@@ -696,7 +738,7 @@ fn scan_side(
 /// separating-axis test: false only if the box lies beyond one of the
 /// triangle's sides or outside its bounding box.
 #[inline]
-fn box_meets_triangle(nd: &Node, tri: &[Point; 3], eps: f64) -> bool {
+pub(crate) fn box_meets_triangle(nd: &Node, tri: &[Point; 3], eps: f64) -> bool {
     let lx = tri[0].x.min(tri[1].x).min(tri[2].x) - eps;
     let hx = tri[0].x.max(tri[1].x).max(tri[2].x) + eps;
     let ly = tri[0].y.min(tri[1].y).min(tri[2].y) - eps;

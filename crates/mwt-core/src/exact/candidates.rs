@@ -2,21 +2,21 @@
 //! triangulation.
 //!
 //! - Euclidean weight: the diamond test (Drysdale, McElfresh & Snoeyink,
-//!   base angle pi/4.6), see [`crate::diamond`].
+//!   base angle pi/4.6), see [`crate::exact::diamond`].
 //! - Squared weight: no diamond-type filter is proven, so all pairs, without
 //!   the pairs whose segment passes through a third point (no triangulation
 //!   contains those). Quadratic in memory, hence the limit
 //!   [`MAX_ALL_PAIRS_N`].
 
 use super::kd_tree::KdTree;
-use crate::diamond::{diamond_in_tree, DIAMOND_ANGLE};
+use crate::exact::diamond::{diamond_in_tree, DIAMOND_ANGLE};
 use crate::error::{MwtError, MwtResult};
-use crate::hull::convex_hull;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, Point, PointSet};
+use crate::geometry::hull::convex_hull;
+use crate::index::range_grid::RangeGrid;
+use crate::geometry::points::{Edge, Point, PointSet};
 use rayon::prelude::*;
-use crate::predicates::point_in_segment_interior;
-use crate::weight::Weight;
+use crate::geometry::predicates::point_in_segment_interior;
+use crate::geometry::weight::Weight;
 
 /// Largest n for the all-pairs candidate set (squared weight): n(n-1)/2
 /// edges and the empty triangles on them.
@@ -102,7 +102,7 @@ pub fn all_pairs(ps: &PointSet) -> Vec<Edge> {
 /// All pairs of `pts` whose open segment contains no point of `pts`.
 pub fn all_pairs_of(pts: &[Point]) -> Vec<Edge> {
     let n = pts.len();
-    let grid = PointGrid::new(pts, 2.0);
+    let grid = RangeGrid::new(pts, 2.0);
     let mut out = Vec::with_capacity(n * (n - 1) / 2);
     for i in 0..n {
         for j in i + 1..n {

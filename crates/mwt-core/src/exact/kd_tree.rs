@@ -5,7 +5,7 @@
 //! order of the points (neighbours in the plane are neighbours in memory).
 //! Unlike a uniform grid it adapts to clustered inputs.
 
-use crate::points::Point;
+use crate::geometry::points::Point;
 use std::cmp::Ordering;
 
 /// Most points in a leaf.

@@ -13,6 +13,7 @@
 
 pub mod candidates;
 pub mod certificate;
+pub mod diamond;
 pub mod empty_triangles;
 pub mod faces;
 pub mod graph;
@@ -23,10 +24,10 @@ pub mod polygon_dp;
 pub mod precise;
 
 use crate::error::{MwtError, MwtResult};
-use crate::hull::convex_hull;
-use crate::point_grid::PointGrid;
-use crate::points::{Edge, PointSet};
-use crate::weight::{total_weight, Weight};
+use crate::geometry::hull::convex_hull;
+use crate::index::range_grid::RangeGrid;
+use crate::geometry::points::{Edge, PointSet};
+use crate::geometry::weight::{total_weight, Weight};
 use candidates::{candidate_edges_in_tree, CandidateMode};
 use kd_tree::KdTree;
 use rayon::prelude::*;
@@ -110,7 +111,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
-    let grid = PointGrid::new(spts, 2.0);
+    let grid = RangeGrid::new(spts, 2.0);
     let g = graph::CandidateGraph::new(n, cand);
     let tris = empty_triangles::EmptyTriangles::build(spts, &g, &grid);
     cert.empty_triangles = tris.len();
@@ -195,7 +196,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let t4 = Instant::now();
     edges.sort_unstable();
     let expected = 3 * n - 3 - hull.len();
-    let grid = PointGrid::new(pts, 2.0);
+    let grid = RangeGrid::new(pts, 2.0);
     certificate::check_triangulation(pts, &edges, expected, &grid).map_err(MwtError::Invalid)?;
     let weight = total_weight(pts, &edges, w);
     let lb = lower.to_f64().min(weight);

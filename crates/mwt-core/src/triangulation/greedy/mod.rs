@@ -1,10 +1,10 @@
 //! Greedy triangulation (GT): consider the point pairs shortest first and
 //! keep a pair if it conflicts with no pair kept so far (a proper crossing,
 //! or one segment touching or overlapping the other, see
-//! [`crate::predicates::segments_conflict`]).
+//! [`crate::geometry::predicates::segments_conflict`]).
 //!
 //! **Order and ties.** Pairs are ordered by exact squared length
-//! ([`crate::exact_dist::cmp_dist2`]), then by index pair (a, b), a < b,
+//! ([`crate::geometry::exact_dist::cmp_dist2`]), then by index pair (a, b), a < b,
 //! lexicographically. This order is a total order, so the GT is unique.
 //!
 //! [`greedy_bruteforce`] is the definition, in O(n^3): all pairs sorted,
@@ -46,17 +46,19 @@
 //! * It stops when 3n - 3 - h edges are kept (every triangulation has that
 //!   many, and the GT is one).
 //! * Engineering: the queue is a monotone bucket queue
-//!   ([`crate::bucket_queue`]); pairs at an endpoint already found enclosed
+//!   ([`crate::triangulation::greedy::bucket_queue`]); pairs at an endpoint already found enclosed
 //!   are not pushed; points are relabelled in grid-cell order for memory
 //!   locality (ties are still broken by the original labels).
 
-use crate::bucket_queue::BucketQueue;
-use crate::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
-use crate::grid::Grid;
-use crate::hull_filter::hull_of_filtered;
-use crate::points::{Edge, Point, PointSet};
-use crate::predicates::{orient, point_in_segment_interior, segments_conflict};
-use crate::validate::cmp_angle;
+pub mod bucket_queue;
+
+use crate::geometry::exact_dist::{cmp_dist2, dist2, DIST2_RELERR};
+use crate::geometry::hull_filter::hull_of_filtered;
+use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::predicates::{orient, point_in_segment_interior, segments_conflict};
+use crate::index::segment_grid::SegmentGrid;
+use crate::triangulation::greedy::bucket_queue::BucketQueue;
+use crate::triangulation::validate::cmp_angle;
 use std::cmp::Ordering;
 
 /// Exact GT order of pairs (a < b in each): squared length, then (a, b).
@@ -141,7 +143,7 @@ struct Gt<'a> {
     pts: &'a [Point],
     /// Original label of each point: the GT order breaks ties by these.
     orig: &'a [u32],
-    grid: Grid,
+    grid: SegmentGrid,
     /// Points of each cell (compressed rows).
     cell_start: Vec<u32>,
     cell_pts: Vec<u32>,
@@ -164,7 +166,7 @@ struct Gt<'a> {
 impl<'a> Gt<'a> {
     fn new(pts: &'a [Point], orig: &'a [u32]) -> Self {
         let n = pts.len();
-        let grid = Grid::new(pts, n);
+        let grid = SegmentGrid::new(pts, n);
         let nc = grid.num_cells();
         let mut cell_start = vec![0u32; nc + 1];
         let cells: Vec<usize> = pts.iter().map(|&p| grid.cell_of(p)).collect();
@@ -490,7 +492,7 @@ pub fn greedy(ps: &PointSet) -> Vec<Edge> {
     let pts = ps.points();
     // Relabel in row-major grid-cell order: neighbours in the plane become
     // neighbours in memory. Ties are still broken by the original labels.
-    let grid = Grid::new(pts, pts.len());
+    let grid = SegmentGrid::new(pts, pts.len());
     let mut order: Vec<u32> = (0..pts.len() as u32).collect();
     order.sort_by_cached_key(|&i| (grid.cell_of(pts[i as usize]), i));
     let local: Vec<Point> = order.iter().map(|&i| pts[i as usize]).collect();
@@ -501,7 +503,7 @@ pub fn greedy(ps: &PointSet) -> Vec<Edge> {
 mod tests {
     use super::*;
     use crate::test_support::uniform;
-    use crate::validate::validate;
+    use crate::triangulation::validate::validate;
 
     #[test]
     fn matches_bruteforce_on_uniform_and_grid() {

@@ -24,10 +24,10 @@
 //! (no triangulation contains them). All convex hull edges are included.
 
 use crate::exact::kd_tree::{KdTree, Node};
-use crate::hull::hull_edges;
-use crate::point_grid::PointGrid;
-use crate::points::{BBox, Edge, Point, PointSet};
-use crate::predicates::point_in_segment_interior;
+use crate::geometry::hull::hull_edges;
+use crate::index::range_grid::RangeGrid;
+use crate::geometry::points::{BBox, Edge, Point, PointSet};
+use crate::geometry::predicates::point_in_segment_interior;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -101,7 +101,7 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
     let spacing = (w * h / n as f64).sqrt();
     let search = Search {
         tree,
-        grid: PointGrid::new(&tree.pts, 1.0),
+        grid: RangeGrid::new(&tree.pts, 1.0),
         theta,
         tan_t: theta.tan(),
         factor: witness_factors(theta),
@@ -158,7 +158,7 @@ impl Default for Scratch {
 struct Search<'a> {
     tree: &'a KdTree,
     /// Grid over the same points, for the explicit test of short pairs.
-    grid: PointGrid,
+    grid: RangeGrid,
     theta: f64,
     tan_t: f64,
     factor: Vec<f64>,
@@ -618,7 +618,7 @@ fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
 /// the diamond's bounding box.
 fn survives_explicit(
     t: &KdTree,
-    grid: &PointGrid,
+    grid: &RangeGrid,
     p_idx: usize,
     q_idx: usize,
     tan_t: f64,
@@ -651,7 +651,7 @@ fn survives_explicit(
 
 /// The explicit test over the grid cells under the diamond's box `bx`.
 fn survives_in_box(
-    g: &PointGrid,
+    g: &RangeGrid,
     pts: &[Point],
     p_idx: usize,
     q_idx: usize,

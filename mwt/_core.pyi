@@ -90,4 +90,5 @@ def exact_mwt(
     weight: str,
     time_limit: float | None = None,
     candidates: str = "auto",
+    threads: int = 0,
 ) -> tuple[npt.NDArray[np.int32], dict[str, Any]]: ...

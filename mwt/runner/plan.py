@@ -24,6 +24,7 @@ from mwt.instances.base import Instance
 from mwt.runner.config import solver_schema
 from mwt.runner.instances import resolve_instances
 from mwt.solvers import WEIGHTS, get_solver
+from mwt.solvers.registry import key_params
 from mwt.store.records import run_key
 
 
@@ -107,7 +108,7 @@ def _settings(solver_conf: Mapping[str, Any], grid: Mapping[str, Any], where: st
             {
                 "solver": spec.name,
                 "stochastic": spec.stochastic,
-                "params": dataclasses.asdict(params),
+                "params": key_params(params),
             }
         )
     return out

@@ -9,7 +9,7 @@ LMT-skeleton, DP on the simple faces, branch and bound on faces with holes.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -31,10 +31,14 @@ class ExactParams:
             bound and gap.
         candidates: ``"auto"`` (diamond test for euclidean, all pairs for
             squared) or ``"all_pairs"`` (either weight; limited to n <= 1500).
+        threads: worker threads (``0`` = every core in the process's affinity
+            mask). The result is the same edge set whatever the value, so it
+            is not part of a run's key.
     """
 
     time_limit: float | None = None
     candidates: str = "auto"
+    threads: int = field(default=0, metadata={"run_key": False})
 
     def check(self) -> None:
         if self.time_limit is not None:
@@ -49,6 +53,12 @@ class ExactParams:
                     "parameter 'time_limit' must be None or a finite number of seconds "
                     f">= 0, got {t!r}"
                 )
+        t = self.threads
+        if isinstance(t, bool) or not isinstance(t, int) or t < 0:
+            raise ValueError(
+                "parameter 'threads' must be an integer >= 0 (0 = every core), "
+                f"got {t!r}"
+            )
         if self.candidates not in CANDIDATE_MODES:
             raise ValueError(
                 f"parameter 'candidates' must be one of {', '.join(CANDIDATE_MODES)}, "
@@ -60,7 +70,7 @@ def _exact(
     pts: np.ndarray, weight: str, seed: Any, p: ExactParams, progress: Any
 ) -> dict[str, Any]:
     tl = None if p.time_limit is None else float(p.time_limit)
-    edges, info = _core.exact_mwt(pts, weight, tl, p.candidates)
+    edges, info = _core.exact_mwt(pts, weight, tl, p.candidates, p.threads)
     info = dict(info)
     skeleton = info.pop("skeleton")
     info["skeleton"] = skeleton

@@ -117,3 +117,11 @@ def get_solver(name: str) -> SolverSpec:
 def _load_builtin() -> None:
     # Import for the side effect of registration; each module registers itself.
     from mwt.solvers import aco, baselines, exact, ga  # noqa: F401
+
+
+def key_params(params: Any) -> dict[str, Any]:
+    """The parameters that identify a run: ``dataclasses.asdict(params)`` without
+    the fields declared ``field(metadata={"run_key": False})`` (settings that
+    cannot change the result, such as the exact solver's ``threads``)."""
+    keep = {f.name for f in dataclasses.fields(params) if f.metadata.get("run_key", True)}
+    return {k: v for k, v in dataclasses.asdict(params).items() if k in keep}

@@ -21,13 +21,14 @@ pub fn diamond_candidates<'py>(
 
 /// Exact MWT: (edges m x 2 int32, certificate dict).
 #[pyfunction]
-#[pyo3(signature = (points, weight, time_limit=None, candidates="auto"))]
+#[pyo3(signature = (points, weight, time_limit=None, candidates="auto", threads=0))]
 pub fn exact_mwt<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     weight: &str,
     time_limit: Option<f64>,
     candidates: &str,
+    threads: usize,
 ) -> PyResult<(Bound<'py, PyArray2<i32>>, Bound<'py, PyDict>)> {
     let ps = points_from_array(&points)?;
     let w = Weight::parse(weight).map_err(to_py_err)?;
@@ -35,6 +36,7 @@ pub fn exact_mwt<'py>(
     let opt = ExactOptions {
         time_limit,
         candidates: mode,
+        threads,
     };
     let sol = py.detach(|| solve_exact(&ps, w, &opt)).map_err(to_py_err)?;
     let c = &sol.certificate;

@@ -1,113 +1,165 @@
-"""Exact solver: time and candidate/skeleton statistics on uniform points.
+"""Exact solver: the issue-15 table, ours before vs after, per phase.
 
-Euclidean n in {40, 160, 10^3, 10^4, 10^5} and squared n in {40, 160}
-(uniform in [0, 1000]^2, seed 1). Targets (one core): n=160 <= 20 ms,
-10^4 <= 2 s, 10^5 <= 30 s, squared n=160 <= 1 s. The solver is single
-threaded; the time is the best of a few calls for small n (the machine is
-shared), one call for large n. ``met`` compares the CPU time of the
-calling process (the solver runs single threaded in it, GIL released) with
-the target, since wall time on the shared 2-core machine includes waiting.
-``quick=True`` stops at 10^4. Memory per point is the peak resident set
-growth of a fresh process running one solve
-(``VmHWM`` after resetting it), divided by n. ``nonsimple`` counts faces that needed the
-branch and bound.
+Every case runs the Rust driver ``crates/mwt-core/examples/exact_bench.rs`` in a
+fresh process (so the peak resident set, from ``wait4``, is the solve's own):
+
+- ``new``: this tree, with 1 thread and with 2 threads;
+- ``old``: the solver as it was before issue 15 (commit ``OLD_COMMIT``), built
+  once from ``git archive`` into ``bench-out/.exact-old`` with the same driver
+  (single threaded). ``MWT_BENCH_EXACT_OLD=0`` skips it (the old figures of
+  2026-12-16 are in docs/exact.md).
+
+Sets: uniform points in [0, 1000]^2 (numpy seed 1) at 10^4, 10^5, 10^6; the
+TSPLIB files usa13509 and d15112 (duplicates dropped) from
+``../shared/data/tsplib``; a clustered set of 10^6 points (100 clusters,
+sd 10, seed 1); the squared weight at n = 160. ``quick=True`` stops at 10^5
+points. ``same_edges`` compares the edge-set hash with the old build's.
+``x/decade`` columns are the growth of each phase from the uniform set 10
+times smaller (same build and threads). ``load1`` is the load average when the
+case finished: the machine is shared, so wall times include waiting.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
-TARGETS = {("euclidean", 160): 0.020, ("euclidean", 10_000): 2.0, ("euclidean", 100_000): 30.0}
-TARGETS[("squared", 160)] = 1.0
-
-_CHILD = """
-import sys, numpy as np
-from mwt import _core
+ROOT = Path(__file__).resolve().parents[1]
+OLD_COMMIT = "64b59d5"
+TSPLIB = ROOT.parent.parent / "shared" / "data" / "tsplib"
+PHASES = ("candidates_s", "triangles_s", "skeleton_s", "faces_s")
 
 
-def status_kib(key):
-    for line in open("/proc/self/status"):
-        if line.startswith(key):
-            return int(line.split()[1])
-
-
-n, w = int(sys.argv[1]), sys.argv[2]
-pts = np.random.default_rng(1).random((n, 2)) * 1000.0
-# ru_maxrss survives fork + exec (it starts at the parent's peak), so reset the
-# high-water mark and read VmHWM instead.
-with open("/proc/self/clear_refs", "w") as f:
-    f.write("5")
-base = status_kib("VmRSS:")
-_core.exact_mwt(pts, w)
-print(status_kib("VmHWM:") - base)
-"""
-
-
-def _memory_kib(n: int, weight: str) -> float:
-    out = subprocess.run(
-        [sys.executable, "-c", _CHILD, str(n), weight], capture_output=True, text=True, check=True
+def _cargo_example(cwd: Path, target: Path) -> Path:
+    subprocess.run(
+        ["cargo", "build", "--release", "--quiet", "-p", "mwt-core", "--example", "exact_bench"],
+        cwd=cwd,
+        env={**os.environ, "CARGO_TARGET_DIR": str(target)},
+        check=True,
     )
-    return float(out.stdout.strip())
+    return target / "release" / "examples" / "exact_bench"
+
+
+def _old_driver(out: Path) -> Path | None:
+    """Build the pre-issue-15 solver with this driver (minus ``threads``)."""
+    src = out / ".exact-old" / "src"
+    binary = out / ".exact-old" / "target" / "release" / "examples" / "exact_bench"
+    if binary.exists():
+        return binary
+    try:
+        src.mkdir(parents=True, exist_ok=True)
+        arch = subprocess.run(
+            ["git", "archive", OLD_COMMIT], cwd=ROOT, capture_output=True, check=True
+        ).stdout
+        subprocess.run(["tar", "-x", "-C", str(src)], input=arch, check=True)
+        driver = (ROOT / "crates/mwt-core/examples/exact_bench.rs").read_text()
+        driver = driver.replace("        threads,\n", "").replace(
+            "let threads: usize", "let _threads: usize"
+        )
+        (src / "crates/mwt-core/examples/exact_bench.rs").write_text(driver)
+        return _cargo_example(src, out / ".exact-old" / "target")
+    except (subprocess.CalledProcessError, OSError) as e:
+        print(f"bench_exact: cannot build the old solver ({e}); old rows skipped", file=sys.stderr)
+        return None
+
+
+def _sets(quick: bool, tmp: Path) -> list[tuple[str, str, Path]]:
+    from mwt.instances.generators import clustered
+    from mwt.instances.io import read_instance
+
+    sets: list[tuple[str, str, np.ndarray]] = []
+    for n in (10_000, 100_000) if quick else (10_000, 100_000, 1_000_000):
+        sets.append((f"uniform {n:.0e}", "euclidean", np.random.default_rng(1).random((n, 2)) * 1000))
+    for name in ("usa13509", "d15112"):
+        path = TSPLIB / f"{name}.tsp"
+        if path.exists():
+            sets.append((name, "euclidean", read_instance(path, dedupe=True).points))
+    if not quick:
+        pts = clustered(1_000_000, seed=1, k=100, sd=10.0).points
+        sets.append(("clustered 1e6", "euclidean", pts))
+    sets.append(("uniform 160", "squared", np.random.default_rng(1).random((160, 2)) * 1000))
+    out = []
+    for name, w, pts in sets:
+        f = tmp / (name.replace(" ", "_") + ".f64")
+        np.asarray(pts, dtype="<f8").tofile(f)
+        out.append((name, w, f))
+    return out
+
+
+def _run(binary: Path, data: Path, weight: str, threads: int) -> dict:
+    proc = subprocess.Popen(
+        [str(binary), str(data), weight, str(threads)], stdout=subprocess.PIPE, text=True
+    )
+    out = proc.stdout.read() if proc.stdout else ""
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{binary} {data} {weight} {threads}: exit {proc.returncode}")
+    r = json.loads(out)
+    r["peak_mib"] = usage.ru_maxrss / 1024
+    return r
 
 
 def run(quick: bool = False) -> tuple[str, list[dict]]:
-    from mwt.solvers import solve
-
-    cases = [("euclidean", n) for n in (40, 160, 1000, 10_000, 100_000)]
-    cases += [("squared", 40), ("squared", 160)]
-    if quick:
-        cases = [c for c in cases if c[1] <= 10_000]
-    rows = []
-    for weight, n in cases:
-        pts = np.random.default_rng(1).random((n, 2)) * 1000.0
-        reps = 5 if n <= 1000 else 1
-        best = float("inf")
-        cpu = float("inf")
-        res = None
-        for _ in range(reps):
-            t = time.perf_counter()
-            c = time.process_time()
-            res = solve(pts, "exact", weight=weight)
-            best = min(best, time.perf_counter() - t)
-            cpu = min(cpu, time.process_time() - c)
-        assert res is not None
-        info = res.info
-        target = TARGETS.get((weight, n))
-        mem = _memory_kib(n, weight)
-        rows.append(
-            {
-                "weight": weight,
-                "n": n,
-                "wall_s": best,
-                "cpu_s": cpu,
-                "target_s": target if target is not None else "",
-                "met": (cpu <= target) if target is not None else "",
-                "optimal": info["optimal"],
-                "valid": res.valid,
-                "cand/n": info["candidate_edges"] / n,
-                "alive/n": info["alive_edges"] / n,
-                "skeleton/n": info["skeleton_edges"] / n,
-                "simple_faces": info["simple_faces"],
-                "nonsimple": info["nonsimple_faces"],
-                "largest_face": info["largest_face"],
-                "t_cand": info["seconds_candidates"],
-                "t_tri": info["seconds_triangles"],
-                "t_lmt": info["seconds_skeleton"],
-                "t_faces": info["seconds_faces"],
-                "KiB/pt": mem / n,
-                "load1": os.getloadavg()[0],
-            }
-        )
-    return "Exact solver (uniform points)", rows
+    out = ROOT / "bench-out"
+    out.mkdir(exist_ok=True)
+    new = _cargo_example(ROOT, ROOT / "target")
+    old = _old_driver(out) if os.environ.get("MWT_BENCH_EXACT_OLD", "1") != "0" else None
+    rows: list[dict] = []
+    prev: dict[tuple[str, int], dict] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, weight, data in _sets(quick, Path(tmp)):
+            builds = [("old", old, 1)] if old is not None else []
+            builds += [("new", new, 1), ("new", new, 2)]
+            old_hash = None
+            for build, binary, threads in builds:
+                r = _run(binary, data, weight, threads)
+                r["total_s"] = r["seconds"]
+                if build == "old":
+                    old_hash = r["hash"]
+                row = {
+                    "set": name,
+                    "weight": weight,
+                    "n": r["n"],
+                    "build": build,
+                    "threads": threads,
+                    "total_s": r["seconds"],
+                    **{p.removesuffix("_s"): r[p] for p in PHASES},
+                    "peak_MiB": r["peak_mib"],
+                    "KiB/pt": r["peak_mib"] * 1024 / r["n"],
+                    "cand/n": r["candidate_edges"] / r["n"],
+                    "optimal": r["optimal"],
+                    "same_edges": "" if old_hash is None else r["hash"] == old_hash,
+                    "load1": os.getloadavg()[0],
+                }
+                key = (build, threads)
+                before = prev.get(key)
+                for p in ("total_s", *PHASES):
+                    col = "x/decade " + p.removesuffix("_s")
+                    ok = before and name.startswith("uniform") and r["n"] == 10 * before["n"]
+                    row[col] = (r[p] / before[p]) if ok and before[p] > 0 else ""
+                if name.startswith("uniform") and weight == "euclidean":
+                    prev[key] = r
+                rows.append(row)
+                print(
+                    f"  {name} {build} t={threads}: {r['seconds']:.2f} s, "
+                    f"{r['peak_mib']:.0f} MiB, load {os.getloadavg()[0]:.1f}",
+                    flush=True,
+                )
+    return f"Exact solver, before (old, {OLD_COMMIT}) and after issue 15 (new)", rows
 
 
 if __name__ == "__main__":
+    t0 = time.perf_counter()
     title, rows = run(quick="--quick" in sys.argv)
     print(title)
     for r in rows:
         print(r)
+    print(f"({time.perf_counter() - t0:.0f} s)")

@@ -13,11 +13,12 @@ use std::cmp::Ordering;
 
 #[derive(Debug, Clone)]
 pub struct EmptyTriangles {
-    /// Vertices, counter-clockwise.
-    pub verts: Vec<[u32; 3]>,
-    /// Edge ids of the sides (v0 v1), (v1 v2), (v2 v0).
-    pub sides: Vec<[u32; 3]>,
-    /// For edge id e = (a, b), a < b: triangles on its left (`2e`) and right (`2e + 1`).
+    /// Per triangle (ccw v0 v1 v2), its sides (v0 v1), (v1 v2), (v2 v0) as
+    /// *slots* 2e + s: edge id e = (a, b), a < b, and s = 0 if the triangle
+    /// is on the left of a -> b, 1 on the right. (Vertices are not stored:
+    /// 12 bytes per triangle; [`EmptyTriangles::apex`] finds them.)
+    slots: Vec<[u32; 3]>,
+    /// `start[s]..start[s + 1]` indexes `items`: the triangles at slot s.
     start: Vec<u32>,
     items: Vec<u32>,
 }
@@ -28,13 +29,15 @@ impl EmptyTriangles {
     pub fn build(pts: &[Point], g: &CandidateGraph, grid: &RangeGrid) -> Self {
         const CHUNK: usize = 1024;
         let m = g.edges.len();
-        let parts: Vec<(Vec<[u32; 3]>, Vec<[u32; 3]>)> = (0..m.div_ceil(CHUNK))
+        let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
+        let parts: Vec<Vec<[u32; 3]>> = (0..m.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                let (mut verts, mut sides) = (Vec::new(), Vec::new());
+                let mut out = Vec::new();
                 for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
                     let e = g.edges[e_ab];
                     let (a, b) = (e.a(), e.b());
+                    let e_ab = e_ab as u32;
                     for &(c, e_ac) in g.neighbours(a) {
                         let c = c as usize;
                         if c <= b {
@@ -43,67 +46,60 @@ impl EmptyTriangles {
                         let Some(e_bc) = g.edge_id(b, c) else {
                             continue;
                         };
-                        let o = orient(pts[a], pts[b], pts[c]);
-                        let (tri, sd) = match o {
+                        let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
                             Ordering::Equal => continue,
-                            Ordering::Greater => ([a, b, c], [e_ab as u32, e_bc, e_ac]),
-                            Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab as u32]),
+                            Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
+                            Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
                         };
                         if is_empty(pts, grid, tri) {
-                            verts.push([tri[0] as u32, tri[1] as u32, tri[2] as u32]);
-                            sides.push(sd);
+                            // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
+                            out.push([slot(sd[0], tri[0]), slot(sd[1], tri[1]), slot(sd[2], tri[2])]);
                         }
                     }
                 }
-                (verts, sides)
+                out
             })
             .collect();
-        let total: usize = parts.iter().map(|p| p.0.len()).sum();
-        let mut verts = Vec::with_capacity(total);
-        let mut sides = Vec::with_capacity(total);
-        for (v, s) in parts {
-            verts.extend(v);
-            sides.extend(s);
+        let total: usize = parts.iter().map(Vec::len).sum();
+        let mut slots = Vec::with_capacity(total);
+        for part in parts {
+            slots.extend(part);
         }
-        // Side lists.
+        // Triangle lists per slot (counting sort).
         let mut start = vec![0u32; 2 * m + 1];
-        let side_of = |t: usize, k: usize| -> usize {
-            let e = sides[t][k] as usize;
-            let (u, _) = (verts[t][k], verts[t][(k + 1) % 3]);
-            // The triangle is on the left of its ccw side u -> next. For the
-            // edge stored as (a, b) with a < b, that is its left iff u == a.
-            2 * e + usize::from(u != g.edges[e].0)
-        };
-        for t in 0..verts.len() {
-            for k in 0..3 {
-                start[side_of(t, k) + 1] += 1;
+        for t in &slots {
+            for &s in t {
+                start[s as usize + 1] += 1;
             }
         }
         for i in 0..2 * m {
             start[i + 1] += start[i];
         }
         let mut fill: Vec<u32> = start[..2 * m].to_vec();
-        let mut items = vec![0u32; 3 * verts.len()];
-        for t in 0..verts.len() {
-            for k in 0..3 {
-                let s = side_of(t, k);
-                items[fill[s] as usize] = t as u32;
-                fill[s] += 1;
+        let mut items = vec![0u32; 3 * slots.len()];
+        for (t, sl) in slots.iter().enumerate() {
+            for &s in sl {
+                items[fill[s as usize] as usize] = t as u32;
+                fill[s as usize] += 1;
             }
         }
         EmptyTriangles {
-            verts,
-            sides,
+            slots,
             start,
             items,
         }
     }
 
     pub fn len(&self) -> usize {
-        self.verts.len()
+        self.slots.len()
     }
     pub fn is_empty(&self) -> bool {
-        self.verts.is_empty()
+        self.slots.is_empty()
+    }
+    /// Edge ids of the sides (v0 v1), (v1 v2), (v2 v0) of triangle `t`.
+    #[inline]
+    pub fn sides(&self, t: usize) -> [u32; 3] {
+        self.slots[t].map(|s| s >> 1)
     }
     /// Triangles on the left (side 0) or right (side 1) of edge `e` = (a, b), a < b.
     #[inline]
@@ -111,14 +107,18 @@ impl EmptyTriangles {
         let s = 2 * e + side;
         &self.items[self.start[s] as usize..self.start[s + 1] as usize]
     }
-    /// The vertex of triangle `t` opposite its side `e`.
+    /// The vertex of triangle `t` opposite its side `e`: the common end of
+    /// its two other sides.
     #[inline]
-    pub fn apex(&self, t: usize, e: u32) -> u32 {
-        let k = self.sides[t]
-            .iter()
-            .position(|&s| s == e)
-            .expect("side of triangle");
-        self.verts[t][(k + 2) % 3]
+    pub fn apex(&self, g: &CandidateGraph, t: usize, e: u32) -> u32 {
+        let sd = self.sides(t);
+        let k = sd.iter().position(|&s| s == e).expect("side of triangle");
+        let (u, v) = (g.edges[sd[(k + 1) % 3] as usize], g.edges[sd[(k + 2) % 3] as usize]);
+        if u.0 == v.0 || u.0 == v.1 {
+            u.0
+        } else {
+            u.1
+        }
     }
 }
 

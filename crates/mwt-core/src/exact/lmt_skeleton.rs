@@ -50,7 +50,7 @@ pub fn lmt_skeleton(
     // Cached supporting pair (left triangle, right triangle) per edge.
     let mut support: Vec<(u32, u32)> = vec![(u32::MAX, u32::MAX); m];
     let tri_alive = |alive: &[bool], t: u32| -> bool {
-        tris.sides[t as usize].iter().all(|&s| alive[s as usize])
+        tris.sides(t as usize).iter().all(|&s| alive[s as usize])
     };
     let mut checks = 0usize;
     // Rounds: every queued edge is checked against the alive set at the
@@ -90,7 +90,7 @@ pub fn lmt_skeleton(
         for &e in &dead {
             for side in 0..2 {
                 for &t in tris.on_side(e, side) {
-                    for &s in &tris.sides[t as usize] {
+                    for s in tris.sides(t as usize) {
                         let s = s as usize;
                         if alive[s] && !queued[s] && !fixed[s] {
                             queued[s] = true;
@@ -123,7 +123,7 @@ fn find_support(
     let Edge(a, b) = g.edges[e];
     let (pa, pb) = (pts[a as usize], pts[b as usize]);
     let d_ab = pa.dist2(pb);
-    let ok = |t: u32| tris.sides[t as usize].iter().all(|&s| alive[s as usize]);
+    let ok = |t: u32| tris.sides(t as usize).iter().all(|&s| alive[s as usize]);
     let left: Vec<u32> = tris
         .on_side(e, 0)
         .iter()
@@ -137,9 +137,9 @@ fn find_support(
         if !ok(t2) {
             continue;
         }
-        let s = pts[tris.apex(t2 as usize, e as u32) as usize];
+        let s = pts[tris.apex(g, t2 as usize, e as u32) as usize];
         for &t1 in &left {
-            let r = pts[tris.apex(t1 as usize, e as u32) as usize];
+            let r = pts[tris.apex(g, t1 as usize, e as u32) as usize];
             if locally_minimal(pa, pb, r, s, d_ab) {
                 return Some((t1, t2));
             }

@@ -151,46 +151,40 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let mut edges = certain.clone();
     let mut lower = precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
     let mut optimal = true;
-    for f in &faces {
-        if f.is_simple() {
-            let walk = &f.cycles[0];
-            cert.largest_face = cert.largest_face.max(walk.len());
-            if walk.len() == 3 {
+    // The faces are independent: solved in parallel, combined in face order
+    // (so the sums, the edge list and the first error are as sequentially).
+    let solved: Vec<MwtResult<FaceResult>> = faces
+        .par_iter()
+        .with_min_len(64)
+        .map(|f| solve_face(pts, f, w, deadline))
+        .collect();
+    for (f, res) in faces.iter().zip(solved) {
+        match res? {
+            FaceResult::Triangle => {
+                cert.largest_face = cert.largest_face.max(3);
                 cert.triangle_faces += 1;
-                continue;
             }
-            cert.simple_faces += 1;
-            let (dw, diags) =
-                polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
-                    MwtError::Invalid(format!(
-                    "no triangulation of a simple face with {} corners from its {} possible edges",
-                    walk.len(),
-                    f.optional.len()
-                ))
-                })?;
-            lower = lower.add(dw);
-            edges.extend(diags);
-        } else {
-            cert.nonsimple_faces += 1;
-            let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
-            cert.largest_face = cert.largest_face.max(size);
-            let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
-                MwtError::Invalid(format!(
-                    "no triangulation of a face with {} boundary components from its {} possible edges",
+            FaceResult::Simple(dw, diags) => {
+                cert.largest_face = cert.largest_face.max(f.cycles[0].len());
+                cert.simple_faces += 1;
+                lower = lower.add(dw);
+                edges.extend(diags);
+            }
+            FaceResult::Holes(sol) => {
+                cert.nonsimple_faces += 1;
+                let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
+                cert.largest_face = cert.largest_face.max(size);
+                cert.nonsimple_details.push((
                     f.cycles.len() + f.isolated.len(),
-                    f.optional.len()
-                ))
-            })?;
-            cert.nonsimple_details.push((
-                f.cycles.len() + f.isolated.len(),
-                f.optional.len(),
-                sol.leaves,
-                sol.pruned,
-                sol.optimal,
-            ));
-            optimal &= sol.optimal;
-            lower = lower.add(sol.lower_bound);
-            edges.extend(sol.edges);
+                    f.optional.len(),
+                    sol.leaves,
+                    sol.pruned,
+                    sol.optimal,
+                ));
+                optimal &= sol.optimal;
+                lower = lower.add(sol.lower_bound);
+                edges.extend(sol.edges);
+            }
         }
     }
     let t4 = Instant::now();
@@ -216,6 +210,47 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         certificate: cert,
         skeleton: certain,
     })
+}
+
+/// The solution of one skeleton face.
+enum FaceResult {
+    /// Already a triangle: nothing to add.
+    Triangle,
+    /// A simple face: the DP's weight and diagonals.
+    Simple(Dd, Vec<Edge>),
+    /// A face with holes or isolated points: the branch and bound's answer.
+    Holes(holes::FaceSolution),
+}
+
+fn solve_face(
+    pts: &[crate::geometry::points::Point],
+    f: &faces::Face,
+    w: Weight,
+    deadline: Option<Instant>,
+) -> MwtResult<FaceResult> {
+    if f.is_simple() {
+        let walk = &f.cycles[0];
+        if walk.len() == 3 {
+            return Ok(FaceResult::Triangle);
+        }
+        let (dw, diags) = polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
+            MwtError::Invalid(format!(
+                "no triangulation of a simple face with {} corners from its {} possible edges",
+                walk.len(),
+                f.optional.len()
+            ))
+        })?;
+        Ok(FaceResult::Simple(dw, diags))
+    } else {
+        let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
+            MwtError::Invalid(format!(
+                "no triangulation of a face with {} boundary components from its {} possible edges",
+                f.cycles.len() + f.isolated.len(),
+                f.optional.len()
+            ))
+        })?;
+        Ok(FaceResult::Holes(sol))
+    }
 }
 
 /// Sum of `edges`' weights as a double-double (for tests comparing optima).

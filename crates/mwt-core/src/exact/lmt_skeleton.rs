@@ -124,11 +124,13 @@ fn find_support(
     let (pa, pb) = (pts[a as usize], pts[b as usize]);
     let d_ab = pa.dist2(pb);
     let ok = |t: u32| tris.sides(t as usize).iter().all(|&s| alive[s as usize]);
-    let left: Vec<u32> = tris
+    // Alive left triangles with their apexes.
+    let left: Vec<(u32, Point)> = tris
         .on_side(e, 0)
         .iter()
         .copied()
         .filter(|&t| ok(t))
+        .map(|t| (t, pts[tris.apex(g, t as usize, e as u32) as usize]))
         .collect();
     if left.is_empty() {
         return None;
@@ -138,8 +140,7 @@ fn find_support(
             continue;
         }
         let s = pts[tris.apex(g, t2 as usize, e as u32) as usize];
-        for &t1 in &left {
-            let r = pts[tris.apex(g, t1 as usize, e as u32) as usize];
+        for &(t1, r) in &left {
             if locally_minimal(pa, pb, r, s, d_ab) {
                 return Some((t1, t2));
             }
@@ -202,6 +203,14 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid
                         continue;
                     }
                     let o = edges[fu];
+                    let (p, q, u, v) = (pts[e.a()], pts[e.b()], pts[o.a()], pts[o.b()]);
+                    if p.x.max(q.x) < u.x.min(v.x)
+                        || u.x.max(v.x) < p.x.min(q.x)
+                        || p.y.max(q.y) < u.y.min(v.y)
+                        || u.y.max(v.y) < p.y.min(q.y)
+                    {
+                        continue; // disjoint boxes: disjoint segments
+                    }
                     let rel = segment_relation(
                         (e.a(), pts[e.a()]),
                         (e.b(), pts[e.b()]),

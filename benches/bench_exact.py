@@ -1,7 +1,7 @@
 """Exact solver: the issue-15 table, ours before vs after, per phase.
 
 Every case runs the Rust driver ``crates/mwt-core/examples/exact_bench.rs`` in a
-fresh process (so the peak resident set, from ``wait4``, is the solve's own):
+fresh process (so the peak resident set, its ``VmHWM``, is the solve's own):
 
 - ``new``: this tree, with 1 thread and with 2 threads;
 - ``old``: the solver as it was before issue 15 (commit ``OLD_COMMIT``), built
@@ -16,7 +16,8 @@ sd 10, seed 1); the squared weight at n = 160. ``quick=True`` stops at 10^5
 points. ``same_edges`` compares the edge-set hash with the old build's.
 ``x/decade`` columns are the growth of each phase from the uniform set 10
 times smaller (same build and threads). ``load1`` is the load average when the
-case finished: the machine is shared, so wall times include waiting.
+case finished: the machine is shared, so wall times include waiting;
+``cpu_s`` is the process's CPU time (user + system, all threads).
 """
 
 from __future__ import annotations
@@ -41,14 +42,15 @@ def _cargo_example(cwd: Path, target: Path) -> Path:
     subprocess.run(
         ["cargo", "build", "--release", "--quiet", "-p", "mwt-core", "--example", "exact_bench"],
         cwd=cwd,
-        env={**os.environ, "CARGO_TARGET_DIR": str(target)},
+        env={**os.environ, "CARGO_TARGET_DIR": str(target.resolve())},
         check=True,
     )
-    return target / "release" / "examples" / "exact_bench"
+    return target.resolve() / "release" / "examples" / "exact_bench"
 
 
 def _old_driver(out: Path) -> Path | None:
     """Build the pre-issue-15 solver with this driver (minus ``threads``)."""
+    out = out.resolve()
     src = out / ".exact-old" / "src"
     binary = out / ".exact-old" / "target" / "release" / "examples" / "exact_bench"
     if binary.exists():
@@ -103,7 +105,9 @@ def _run(binary: Path, data: Path, weight: str, threads: int) -> dict:
     if proc.returncode != 0:
         raise RuntimeError(f"{binary} {data} {weight} {threads}: exit {proc.returncode}")
     r = json.loads(out)
-    r["peak_mib"] = usage.ru_maxrss / 1024
+    # The driver's own VmHWM (ru_maxrss would start at this process's size).
+    r["peak_mib"] = r["peak_kib"] / 1024
+    r["cpu_s"] = usage.ru_utime + usage.ru_stime
     return r
 
 
@@ -131,6 +135,7 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
                     "build": build,
                     "threads": threads,
                     "total_s": r["seconds"],
+                    "cpu_s": r["cpu_s"],
                     **{p.removesuffix("_s"): r[p] for p in PHASES},
                     "peak_MiB": r["peak_mib"],
                     "KiB/pt": r["peak_mib"] * 1024 / r["n"],

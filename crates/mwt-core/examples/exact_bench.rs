@@ -63,8 +63,17 @@ fn main() {
     });
     let total = t.elapsed().as_secs_f64();
     let c = &sol.certificate;
+    // Peak resident set of this process (kB), read before printing.
+    let peak_kib: u64 = std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|st| {
+            st.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1).map(|v| v.parse().unwrap_or(0)))
+        })
+        .unwrap_or(0);
     println!(
-        "{{\"n\": {}, \"seconds\": {total}, \"candidates_s\": {}, \"triangles_s\": {}, \"skeleton_s\": {}, \"faces_s\": {}, \"candidate_edges\": {}, \"empty_triangles\": {}, \"alive_edges\": {}, \"skeleton_edges\": {}, \"optimal\": {}, \"weight\": {:?}, \"hash\": \"{:016x}\"}}",
+        "{{\"n\": {}, \"seconds\": {total}, \"candidates_s\": {}, \"triangles_s\": {}, \"skeleton_s\": {}, \"faces_s\": {}, \"candidate_edges\": {}, \"empty_triangles\": {}, \"alive_edges\": {}, \"skeleton_edges\": {}, \"optimal\": {}, \"weight\": {:?}, \"hash\": \"{:016x}\", \"peak_kib\": {peak_kib}}}",
         ps.len(),
         c.seconds[0],
         c.seconds[1],

@@ -78,7 +78,9 @@ def _sets(quick: bool, tmp: Path) -> list[tuple[str, str, Path]]:
 
     sets: list[tuple[str, str, np.ndarray]] = []
     for n in (10_000, 100_000) if quick else (10_000, 100_000, 1_000_000):
-        sets.append((f"uniform {n:.0e}", "euclidean", np.random.default_rng(1).random((n, 2)) * 1000))
+        sets.append(
+            (f"uniform {n:.0e}", "euclidean", np.random.default_rng(1).random((n, 2)) * 1000)
+        )
     for name in ("usa13509", "d15112"):
         path = TSPLIB / f"{name}.tsp"
         if path.exists():

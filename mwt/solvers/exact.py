@@ -56,8 +56,7 @@ class ExactParams:
         t = self.threads
         if isinstance(t, bool) or not isinstance(t, int) or t < 0:
             raise ValueError(
-                "parameter 'threads' must be an integer >= 0 (0 = every core), "
-                f"got {t!r}"
+                f"parameter 'threads' must be an integer >= 0 (0 = every core), got {t!r}"
             )
         if self.candidates not in CANDIDATE_MODES:
             raise ValueError(

@@ -51,7 +51,9 @@ fn main() {
         eprintln!("{e}");
         std::process::exit(2);
     });
-    let threads: usize = args.get(3).map_or(0, |s| s.parse().expect("THREADS is an integer"));
+    let threads: usize = args
+        .get(3)
+        .map_or(0, |s| s.parse().expect("THREADS is an integer"));
     let opt = ExactOptions {
         threads,
         ..Default::default()

@@ -9,14 +9,14 @@
 //!   [`MAX_ALL_PAIRS_N`].
 
 use super::kd_tree::KdTree;
-use crate::exact::diamond::{diamond_in_tree, DIAMOND_ANGLE};
 use crate::error::{MwtError, MwtResult};
+use crate::exact::diamond::{diamond_in_tree, DIAMOND_ANGLE};
 use crate::geometry::hull::convex_hull;
-use crate::index::range_grid::RangeGrid;
 use crate::geometry::points::{Edge, Point, PointSet};
-use rayon::prelude::*;
 use crate::geometry::predicates::point_in_segment_interior;
 use crate::geometry::weight::Weight;
+use crate::index::range_grid::RangeGrid;
+use rayon::prelude::*;
 
 /// Largest n for the all-pairs candidate set (squared weight): n(n-1)/2
 /// edges and the empty triangles on them.

@@ -25,9 +25,9 @@
 
 use crate::exact::kd_tree::{KdTree, Node};
 use crate::geometry::hull::hull_edges;
-use crate::index::range_grid::RangeGrid;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
+use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -275,8 +275,14 @@ impl Search<'_> {
             if nd.is_leaf() {
                 for k in nd.start as usize..nd.end as usize {
                     if k != p_idx {
-                        let (phi, len) =
-                            add_witness(p, pts[k], theta, &self.factor, &mut sc.left, &mut sc.right);
+                        let (phi, len) = add_witness(
+                            p,
+                            pts[k],
+                            theta,
+                            &self.factor,
+                            &mut sc.left,
+                            &mut sc.right,
+                        );
                         sc.seen.push((k as u32, phi, len));
                     }
                 }
@@ -354,7 +360,12 @@ fn node_bins(p: Point, nd: &Node) -> u64 {
         return bin_span(c - half, c + half);
     }
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for (x, y) in [(nd.x0, nd.y0), (nd.x1, nd.y0), (nd.x1, nd.y1), (nd.x0, nd.y1)] {
+    for (x, y) in [
+        (nd.x0, nd.y0),
+        (nd.x1, nd.y0),
+        (nd.x1, nd.y1),
+        (nd.x0, nd.y1),
+    ] {
         let a = wrap((y - p.y).atan2(x - p.x) - c);
         lo = lo.min(a);
         hi = hi.max(a);
@@ -645,7 +656,9 @@ fn survives_explicit(
         // The left triangle is empty; its scan saw every point of the
         // segment pq (the segment is a side of it) and found none.
         Side::Empty => true,
-        Side::Full => scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty,
+        Side::Full => {
+            scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty
+        }
     }
 }
 

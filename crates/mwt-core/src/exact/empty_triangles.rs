@@ -5,9 +5,9 @@
 //! (orientation predicates) on the points of the grid cells under its box.
 
 use super::graph::CandidateGraph;
-use crate::index::range_grid::RangeGrid;
 use crate::geometry::points::Point;
 use crate::geometry::predicates::orient;
+use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 
@@ -53,7 +53,11 @@ impl EmptyTriangles {
                         };
                         if is_empty(pts, grid, tri) {
                             // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
-                            out.push([slot(sd[0], tri[0]), slot(sd[1], tri[1]), slot(sd[2], tri[2])]);
+                            out.push([
+                                slot(sd[0], tri[0]),
+                                slot(sd[1], tri[1]),
+                                slot(sd[2], tri[2]),
+                            ]);
                         }
                     }
                 }
@@ -113,7 +117,10 @@ impl EmptyTriangles {
     pub fn apex(&self, g: &CandidateGraph, t: usize, e: u32) -> u32 {
         let sd = self.sides(t);
         let k = sd.iter().position(|&s| s == e).expect("side of triangle");
-        let (u, v) = (g.edges[sd[(k + 1) % 3] as usize], g.edges[sd[(k + 2) % 3] as usize]);
+        let (u, v) = (
+            g.edges[sd[(k + 1) % 3] as usize],
+            g.edges[sd[(k + 2) % 3] as usize],
+        );
         if u.0 == v.0 || u.0 == v.1 {
             u.0
         } else {

@@ -86,9 +86,7 @@ impl KdTree {
                     let (p, q) = (input[a as usize], input[b as usize]);
                     let (pa, qa) = if by_x { (p.x, q.x) } else { (p.y, q.y) };
                     let (pb, qb) = if by_x { (p.y, q.y) } else { (p.x, q.x) };
-                    pa.total_cmp(&qa)
-                        .then(pb.total_cmp(&qb))
-                        .then(a.cmp(&b))
+                    pa.total_cmp(&qa).then(pb.total_cmp(&qb)).then(a.cmp(&b))
                 };
                 let mid = (e - s) / 2;
                 slice.select_nth_unstable_by(mid, key);
@@ -198,7 +196,11 @@ mod tests {
         let mut sorted = t.order.clone();
         sorted.sort_unstable();
         assert_eq!(sorted, (0..500).collect::<Vec<u32>>());
-        for (lx, ly, hx, hy) in [(0.1, 0.2, 0.4, 0.9), (0.0, 0.0, 1.0, 1.0), (0.5, 0.5, 0.5, 0.5)] {
+        for (lx, ly, hx, hy) in [
+            (0.1, 0.2, 0.4, 0.9),
+            (0.0, 0.0, 1.0, 1.0),
+            (0.5, 0.5, 0.5, 0.5),
+        ] {
             let (lx, ly, hx, hy) = (lx * 1000.0, ly * 1000.0, hx * 1000.0, hy * 1000.0);
             let mut got = Vec::new();
             t.any_in_box(lx, ly, hx, hy, |k| {

@@ -18,9 +18,9 @@
 
 use super::empty_triangles::EmptyTriangles;
 use super::graph::CandidateGraph;
-use crate::index::range_grid::RangeGrid;
 use crate::geometry::points::{Edge, Point};
 use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
+use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 

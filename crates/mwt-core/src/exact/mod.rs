@@ -25,14 +25,14 @@ pub mod precise;
 
 use crate::error::{MwtError, MwtResult};
 use crate::geometry::hull::convex_hull;
-use crate::index::range_grid::RangeGrid;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Weight};
+use crate::index::range_grid::RangeGrid;
 use candidates::{candidate_edges_in_tree, CandidateMode};
-use kd_tree::KdTree;
-use rayon::prelude::*;
 pub use certificate::Certificate;
+use kd_tree::KdTree;
 use precise::{weight_dd, Dd};
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Options of the exact solver.
@@ -233,13 +233,14 @@ fn solve_face(
         if walk.len() == 3 {
             return Ok(FaceResult::Triangle);
         }
-        let (dw, diags) = polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
-            MwtError::Invalid(format!(
-                "no triangulation of a simple face with {} corners from its {} possible edges",
-                walk.len(),
-                f.optional.len()
-            ))
-        })?;
+        let (dw, diags) =
+            polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
+                MwtError::Invalid(format!(
+                    "no triangulation of a simple face with {} corners from its {} possible edges",
+                    walk.len(),
+                    f.optional.len()
+                ))
+            })?;
         Ok(FaceResult::Simple(dw, diags))
     } else {
         let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {

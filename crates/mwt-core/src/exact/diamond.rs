@@ -6,18 +6,21 @@
 //! to pi/4.6 (about 39.13 degrees). An edge pq survives if at least one of its
 //! two triangles is empty. The test is for the Euclidean weight only.
 //!
-//! Implementation (near O(n log n) on uniform points): a bucket grid; for each
-//! point p the cells are visited in rings of growing Chebyshev distance.
-//! Every point r seen so far is a *witness*: in polar coordinates (d, phi)
-//! around p it lies strictly inside the left triangle of every edge pq whose
-//! direction alpha satisfies 0 < phi - alpha < theta and whose length exceeds
+//! Implementation (linear work on uniform points, in parallel over the
+//! points): for each point p a nearest-first search over a 2-d tree
+//! ([`KdTree`]; Haas 2018 searches a quadtree the same way). Every point r
+//! seen is a *witness*: in polar coordinates (d, phi) around p it lies
+//! strictly inside the left triangle of every edge pq whose direction alpha
+//! satisfies 0 < phi - alpha < theta and whose length exceeds
 //! d / sin(theta) (the angle at q is below theta once
 //! |pq| > d sin(beta + theta) / sin(theta), beta = phi - alpha), and likewise
 //! on the right for 0 < alpha - phi < theta. Directions are cut into angular
 //! bins; a bin is *dead* beyond the larger of its left and right witness
-//! distances. The ring search stops once every bin is dead (or leaves the
-//! bounding box) beyond the radius that has been searched completely, so the
-//! unseen points q need no test. Seen pairs get the explicit test.
+//! distances. The search stops once every bin that can hold a partner q
+//! (q after p in (x, y) order) is dead (or leaves the bounding box) beyond the
+//! radius searched completely, so the unseen points q need no test; subtrees
+//! whose directions meet no open bin are skipped. Seen pairs get the
+//! explicit test.
 //!
 //! Conservative: every margin (angles, lengths, the inside test) errs on the
 //! side of keeping an edge. Edges through a third input point are dropped
@@ -273,11 +276,13 @@ impl Search<'_> {
                 continue;
             }
             if nd.is_leaf() {
-                for k in nd.start as usize..nd.end as usize {
+                let first = nd.start as usize;
+                for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
+                    let k = first + k;
                     if k != p_idx {
                         let (phi, len) = add_witness(
                             p,
-                            pts[k],
+                            r,
                             theta,
                             &self.factor,
                             &mut sc.left,
@@ -872,6 +877,21 @@ mod tests {
         }
         let ps = PointSet::new(pts).unwrap();
         same(&diamond_candidates(&ps), &brute(&ps));
+    }
+
+    #[test]
+    fn same_edges_whatever_the_thread_count() {
+        let ps = uniform(3000, 5);
+        let on = |t: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| diamond_candidates(&ps))
+        };
+        let one = on(1);
+        assert_eq!(one, on(3));
+        assert_eq!(one, on(2));
     }
 
     #[test]

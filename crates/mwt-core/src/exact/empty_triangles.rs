@@ -30,9 +30,7 @@ impl EmptyTriangles {
         const CHUNK: usize = 1024;
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
-        let parts: Vec<Vec<[u32; 3]>> = (0..m.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
+        let chunk = |c: usize| {
                 let mut out = Vec::new();
                 for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
                     let e = g.edges[e_ab];
@@ -62,12 +60,25 @@ impl EmptyTriangles {
                     }
                 }
                 out
-            })
-            .collect();
-        let total: usize = parts.iter().map(Vec::len).sum();
-        let mut slots = Vec::with_capacity(total);
-        for part in parts {
-            slots.extend(part);
+        };
+        // Blocks of chunks, appended in order: the parallel parts of one
+        // block at a time are held twice (not all triangles), and the list is
+        // reserved from the rate seen so far.
+        let chunks = m.div_ceil(CHUNK);
+        let per_block = chunks.div_ceil(16).max(64);
+        let mut slots: Vec<[u32; 3]> = Vec::new();
+        for b0 in (0..chunks).step_by(per_block) {
+            let b1 = (b0 + per_block).min(chunks);
+            let parts: Vec<Vec<[u32; 3]>> = (b0..b1).into_par_iter().map(chunk).collect();
+            let add: usize = parts.iter().map(Vec::len).sum();
+            if slots.capacity() < slots.len() + add {
+                let done = (b1 * CHUNK).min(m);
+                let guess = (slots.len() + add) as f64 * m as f64 / done as f64 * 1.05;
+                slots.reserve((guess as usize).max(slots.len() + add) - slots.len());
+            }
+            for part in parts {
+                slots.extend(part);
+            }
         }
         // Triangle lists per slot (counting sort).
         let mut start = vec![0u32; 2 * m + 1];

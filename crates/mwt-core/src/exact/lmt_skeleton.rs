@@ -61,30 +61,34 @@ pub fn lmt_skeleton(
     // fixed point as the one-at-a-time worklist, whatever the thread count.
     let mut round: Vec<u32> = (0..m as u32).filter(|&e| !fixed[e as usize]).collect();
     while !round.is_empty() {
-        let outcome: Vec<(Option<(u32, u32)>, bool)> = round
-            .par_iter()
-            .with_min_len(256)
-            .map(|&e| {
-                let e = e as usize;
-                let (t1, t2) = support[e];
-                if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
-                    return (Some((t1, t2)), false);
-                }
-                (find_support(pts, g, tris, &alive, e), true)
-            })
-            .collect();
+        // Blocks bound the memory of the outcomes; the alive set changes
+        // only after the whole round.
         let mut dead = Vec::new();
-        for (&e, (out, checked)) in round.iter().zip(&outcome) {
-            let e = e as usize;
-            queued[e] = false;
-            checks += usize::from(*checked);
-            match out {
-                Some(pair) => support[e] = *pair,
-                None => {
-                    alive[e] = false;
-                    dead.push(e);
+        for block in round.chunks(1 << 16) {
+            let outcome: Vec<(Option<(u32, u32)>, bool)> = block
+                .par_iter()
+                .with_min_len(256)
+                .map(|&e| {
+                    let e = e as usize;
+                    let (t1, t2) = support[e];
+                    if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
+                        return (Some((t1, t2)), false);
+                    }
+                    (find_support(pts, g, tris, &alive, e), true)
+                })
+                .collect();
+            for (&e, (out, checked)) in block.iter().zip(&outcome) {
+                let e = e as usize;
+                queued[e] = false;
+                checks += usize::from(*checked);
+                match out {
+                    Some(pair) => support[e] = *pair,
+                    None => dead.push(e),
                 }
             }
+        }
+        for &e in &dead {
+            alive[e] = false;
         }
         let mut next = Vec::new();
         for &e in &dead {

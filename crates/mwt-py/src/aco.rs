@@ -2,13 +2,11 @@
 //! per-instance precomputation, whose `run` releases the GIL.
 
 use crate::convert::{edges_to_array, points_from_array, to_py_err};
-use mwt_core::aco::{
-    AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Heuristic, LocalSearchScope,
-    Progress,
-};
-use mwt_core::triangulation::flips::LocalSearch;
-use mwt_core::{MwtError, Weight};
-use numpy::{IntoPyArray, PyReadonlyArray2};
+use crate::params::Params;
+use crate::protocol::{outcome_dict, run_observed};
+use mwt_core::aco::{AcoInstance as CoreInstance, AcoParams, CandidateSet, Criterion, Start};
+use mwt_core::Weight;
+use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -21,20 +19,56 @@ pub struct PyAcoInstance {
     inner: Arc<CoreInstance>,
 }
 
-fn count(name: &str, v: i64) -> PyResult<usize> {
-    usize::try_from(v)
-        .map_err(|_| to_py_err(MwtError::param(name, format!("must be >= 1, got {v}"))))
+/// The core's parameter struct from the facade's dict.
+fn aco_params(params: &Bound<'_, PyDict>) -> PyResult<AcoParams> {
+    let d = Params::new("aco", params)?;
+    let p = AcoParams {
+        alpha: d.get("alpha")?,
+        beta: d.get("beta")?,
+        rho: d.get("rho")?,
+        elitist: d.get("elitist")?,
+        elitist_weight: d.get("elitist_weight")?,
+        criterion: d.numbered("criterion")?,
+        ants: d.get("ants")?,
+        cycles: d.get("cycles")?,
+        tau0: d.get("tau0")?,
+        q: d.get("q")?,
+        heuristic: d.choice("heuristic")?,
+        local_search: d.choice("local_search")?,
+        local_search_scope: d.choice("local_search_scope")?,
+        time_limit: d.get("time_limit")?,
+        target_weight: d.get("target_weight")?,
+        stagnation: d.get("stagnation")?,
+        progress_every: d.get("progress_every")?,
+    };
+    d.finish()?;
+    Ok(p)
 }
 
 #[pymethods]
 impl PyAcoInstance {
+    /// The precomputation for the candidate set and the start edges (`start
+    /// = "skeleton"` is the LMT-skeleton under `weight`, which it needs).
     #[new]
-    #[pyo3(signature = (points, candidates = "all"))]
-    fn new(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, candidates: &str) -> PyResult<Self> {
+    #[pyo3(signature = (points, candidates, start, weight = None))]
+    fn new(
+        py: Python<'_>,
+        points: PyReadonlyArray2<'_, f64>,
+        candidates: &str,
+        start: &str,
+        weight: Option<&str>,
+    ) -> PyResult<Self> {
         let ps = points_from_array(&points)?;
-        let mode = CandidateSet::parse(candidates).map_err(to_py_err)?;
+        let mode: CandidateSet = candidates.parse().map_err(to_py_err)?;
+        if start == "skeleton" && weight.is_none() {
+            return Err(PyValueError::new_err(
+                "start='skeleton' is the LMT-skeleton under one weight: pass weight=",
+            ));
+        }
+        let w = Weight::parse(weight.unwrap_or("euclidean")).map_err(to_py_err)?;
+        let start = Start::named(start, w).map_err(to_py_err)?;
         let inner = py
-            .detach(|| CoreInstance::new(ps, mode))
+            .detach(|| CoreInstance::new(ps, mode, start))
             .map_err(to_py_err)?;
         Ok(PyAcoInstance {
             inner: Arc::new(inner),
@@ -50,10 +84,15 @@ impl PyAcoInstance {
     fn n_candidates(&self) -> usize {
         self.inner.graph().len()
     }
-    /// Number of RNG (start) edges.
+    /// Number of start edges S_0.
     #[getter]
     fn n_start_edges(&self) -> usize {
         self.inner.graph().start.len()
+    }
+    /// The start edges S_0 (m x 2, int32, sorted).
+    #[getter]
+    fn start_edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        edges_to_array(py, &self.inner.graph().start)
     }
     /// Bytes held by the precomputation.
     #[getter]
@@ -62,7 +101,7 @@ impl PyAcoInstance {
     }
 
     /// Build `reps` ants with uniform trails (benchmark of BuildSolution_k).
-    #[pyo3(signature = (reps, criterion = 1, seed = 0))]
+    #[pyo3(signature = (reps, criterion, seed))]
     fn construct_ants(
         &self,
         py: Python<'_>,
@@ -70,107 +109,36 @@ impl PyAcoInstance {
         criterion: i64,
         seed: u64,
     ) -> PyResult<()> {
-        let crit = Criterion::from_number(criterion).map_err(to_py_err)?;
+        let crit = Criterion::try_from(criterion).map_err(to_py_err)?;
         let inst = self.inner.clone();
         py.detach(move || inst.construct_uniform(reps, crit, seed));
         Ok(())
     }
 
-    /// One ACO run; see `mwt.solvers.aco.AcoParams` for the parameters.
-    /// `progress(cycle, cycles, best)` is called every `progress_every`
-    /// cycles (a false return stops the run).
-    #[pyo3(signature = (
-        weight, seed, *, alpha, beta, rho, elitist, elitist_weight, criterion, ants, cycles,
-        tau0, q, heuristic, local_search, local_search_scope, time_limit, target_weight,
-        stagnation, progress_every, progress = None
-    ))]
-    #[allow(clippy::too_many_arguments)]
+    /// One ACO run with the resolved parameters `params` (a dict by the
+    /// names of `mwt.solvers.aco`, the instance's `candidates` left out);
+    /// `crate::protocol` for the progress callback and the result.
+    #[pyo3(signature = (weight, seed, params, progress = None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
         weight: &str,
         seed: u64,
-        alpha: f64,
-        beta: f64,
-        rho: f64,
-        elitist: bool,
-        elitist_weight: f64,
-        criterion: i64,
-        ants: i64,
-        cycles: i64,
-        tau0: Option<f64>,
-        q: f64,
-        heuristic: &str,
-        local_search: &str,
-        local_search_scope: &str,
-        time_limit: Option<f64>,
-        target_weight: Option<f64>,
-        stagnation: Option<i64>,
-        progress_every: i64,
+        params: &Bound<'py, PyDict>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let w = Weight::parse(weight).map_err(to_py_err)?;
-        let params = AcoParams {
-            alpha,
-            beta,
-            rho,
-            elitist,
-            elitist_weight,
-            criterion: Criterion::from_number(criterion).map_err(to_py_err)?,
-            ants: count("ants", ants)?,
-            cycles: count("cycles", cycles)?,
-            tau0,
-            q,
-            heuristic: Heuristic::parse(heuristic).map_err(to_py_err)?,
-            local_search: LocalSearch::parse(local_search).map_err(to_py_err)?,
-            local_search_scope: LocalSearchScope::parse(local_search_scope).map_err(to_py_err)?,
-            time_limit,
-            target_weight,
-            stagnation: stagnation.map(|s| count("stagnation", s)).transpose()?,
-            progress_every: count("progress_every", progress_every)?,
-        };
-        params.validate().map_err(to_py_err)?;
-        let inst = self.inner.clone();
-        let mut failure: Option<PyErr> = None;
-        let run = py.detach(|| {
-            // Every progress_every cycles: take the GIL briefly for Ctrl-C and the callback.
-            let mut on_progress = |p: Progress| -> bool {
-                Python::attach(|py| {
-                    let outcome = py.check_signals().and_then(|()| match &progress {
-                        None => Ok(true),
-                        Some(cb) => {
-                            let r = cb.call1(py, (p.cycle, p.cycles, p.best))?;
-                            // None (no return) means go on.
-                            Ok(r.is_none(py) || r.is_truthy(py)?)
-                        }
-                    });
-                    outcome.unwrap_or_else(|e| {
-                        failure = Some(e);
-                        false
-                    })
-                })
-            };
-            inst.run(&params, w, seed, &mut on_progress)
-        });
-        if let Some(e) = failure {
-            return Err(e);
+        if !self.inner.start().fits(w) {
+            return Err(PyValueError::new_err(format!(
+                "these start edges ({:?}) are not for the {weight} weight",
+                self.inner.start()
+            )));
         }
-        let r = run.map_err(to_py_err)?;
-        let d = PyDict::new(py);
-        d.set_item("edges", edges_to_array(py, &r.edges))?;
-        d.set_item("weight", r.weight)?;
-        d.set_item("best", r.best_trace.into_pyarray(py))?;
-        d.set_item("iteration_best", r.iteration_best_trace.into_pyarray(py))?;
-        d.set_item("evaluations", r.evaluations_trace.into_pyarray(py))?;
-        d.set_item("seconds", r.seconds_trace.into_pyarray(py))?;
-        d.set_item("n_evaluations", r.evaluations)?;
-        d.set_item("cycles_done", r.cycles_done)?;
-        d.set_item("best_cycle", r.best_cycle)?;
-        d.set_item("tau0", r.tau0)?;
-        d.set_item("stop_reason", r.stop_reason.name())?;
-        d.set_item("completions", r.completions)?;
-        d.set_item("select_point_calls", r.select_point_calls)?;
-        Ok(d)
+        let params = aco_params(params)?;
+        let inst = self.inner.clone();
+        let (outcome, interrupted) =
+            run_observed(py, progress, |report| inst.run(&params, w, seed, report))?;
+        outcome_dict(py, outcome, interrupted)
     }
 }
 

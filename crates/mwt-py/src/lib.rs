@@ -7,6 +7,8 @@ mod exact;
 mod ga;
 mod general_position;
 mod greedy;
+mod params;
+mod protocol;
 mod validate;
 
 use convert::{edges_from_array, edges_to_array, points_from_array, to_py_err};
@@ -59,6 +61,8 @@ fn delaunay<'py>(
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("COORD_MAX", mwt_core::geometry::points::COORD_MAX)?;
+    m.add("COORD_MIN", mwt_core::geometry::points::COORD_MIN)?;
     m.add_function(wrap_pyfunction!(check_points, m)?)?;
     m.add_function(wrap_pyfunction!(convex_hull, m)?)?;
     m.add_function(wrap_pyfunction!(total_weight, m)?)?;

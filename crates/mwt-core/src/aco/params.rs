@@ -1,9 +1,10 @@
-//! Parameters of ACO-MWT (Dorzán et al., §III "Initialize" and §V) and their
-//! validation. Defaults: the paper's alpha = 1, C = 1000, K = 50, and its best
-//! setting of Table V (beta = 5, elitist update, criterion 1); rho = 0.25 is
-//! the middle of the paper's best range 0.10-0.50.
+//! Parameters of ACO-MWT (Dorzán et al., §III "Initialize" and §V). They are
+//! declared, with their defaults and ranges, in `mwt/solvers/aco.py`; the
+//! Python boundary checks them and passes them down as this plain struct.
+//! `Default` is generated from that declaration (`defaults.rs`).
 
 use crate::error::{MwtError, MwtResult};
+use crate::protocol::Budget;
 use crate::triangulation::flips::LocalSearch;
 
 /// SelectPoint's rule when the current point has no feasible point (§IV).
@@ -17,8 +18,9 @@ pub enum Criterion {
     FewestFeasible = 3,
 }
 
-impl Criterion {
-    pub fn from_number(c: i64) -> MwtResult<Self> {
+impl TryFrom<i64> for Criterion {
+    type Error = MwtError;
+    fn try_from(c: i64) -> MwtResult<Self> {
         match c {
             1 => Ok(Criterion::Random),
             2 => Ok(Criterion::MostFeasible),
@@ -40,18 +42,10 @@ pub enum Heuristic {
     InverseWeight,
 }
 
-impl Heuristic {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "inverse_distance" => Ok(Heuristic::InverseDistance),
-            "inverse_weight" => Ok(Heuristic::InverseWeight),
-            _ => Err(MwtError::param(
-                "heuristic",
-                format!("unknown heuristic '{s}'; choose 'inverse_distance' or 'inverse_weight'"),
-            )),
-        }
-    }
-}
+choices!(Heuristic, "heuristic", {
+    "inverse_distance" => Heuristic::InverseDistance,
+    "inverse_weight" => Heuristic::InverseWeight,
+});
 
 /// Which ants the daemon action improves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,18 +54,10 @@ pub enum LocalSearchScope {
     IterationBest,
 }
 
-impl LocalSearchScope {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "every_ant" => Ok(LocalSearchScope::EveryAnt),
-            "iteration_best" => Ok(LocalSearchScope::IterationBest),
-            _ => Err(MwtError::param(
-                "local_search_scope",
-                format!("unknown scope '{s}'; choose 'every_ant' or 'iteration_best'"),
-            )),
-        }
-    }
-}
+choices!(LocalSearchScope, "local_search_scope", {
+    "every_ant" => LocalSearchScope::EveryAnt,
+    "iteration_best" => LocalSearchScope::IterationBest,
+});
 
 /// Candidate edges the ants choose from (see `candidates.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,19 +72,11 @@ pub enum CandidateSet {
     Diamond,
 }
 
-impl CandidateSet {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "all" => Ok(CandidateSet::All),
-            "local" => Ok(CandidateSet::Local),
-            "diamond" => Ok(CandidateSet::Diamond),
-            _ => Err(MwtError::param(
-                "candidates",
-                format!("unknown candidate set '{s}'; choose 'all', 'local' or 'diamond'"),
-            )),
-        }
-    }
-}
+choices!(CandidateSet, "candidates", {
+    "all" => CandidateSet::All,
+    "local" => CandidateSet::Local,
+    "diamond" => CandidateSet::Diamond,
+});
 
 /// All run parameters but the instance, the weight and the seed.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,87 +113,32 @@ pub struct AcoParams {
     pub progress_every: usize,
 }
 
-impl Default for AcoParams {
-    fn default() -> Self {
-        AcoParams {
-            alpha: 1.0,
-            beta: 5.0,
-            rho: 0.25,
-            elitist: true,
-            elitist_weight: 1.0,
-            criterion: Criterion::Random,
-            ants: 50,
-            cycles: 1000,
-            tau0: None,
-            q: 1.0,
-            heuristic: Heuristic::InverseDistance,
-            local_search: LocalSearch::None,
-            local_search_scope: LocalSearchScope::IterationBest,
-            time_limit: None,
-            target_weight: None,
-            stagnation: None,
-            progress_every: 10,
-        }
-    }
-}
-
-fn finite_nonneg(name: &str, v: f64) -> MwtResult<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(MwtError::param(
-            name,
-            format!("must be a finite number >= 0, got {v}"),
-        ))
-    }
-}
-
 impl AcoParams {
-    /// Check every range; the error names the parameter and its allowed range.
-    pub fn validate(&self) -> MwtResult<()> {
-        finite_nonneg("alpha", self.alpha)?;
-        finite_nonneg("beta", self.beta)?;
-        if !(self.rho > 0.0 && self.rho <= 1.0) {
-            return Err(MwtError::param(
-                "rho",
-                format!("must be in (0, 1], got {}", self.rho),
-            ));
+    /// The stop rules and the progress period of a run.
+    pub fn budget(&self) -> Budget {
+        Budget {
+            iterations: self.cycles,
+            evaluations: None,
+            time_limit: self.time_limit,
+            target_weight: self.target_weight,
+            stagnation: self.stagnation,
+            progress_every: self.progress_every,
         }
-        finite_nonneg("elitist_weight", self.elitist_weight)?;
-        if self.ants < 1 {
-            return Err(MwtError::param(
-                "ants",
-                format!("must be >= 1, got {}", self.ants),
-            ));
-        }
-        if self.cycles < 1 {
-            return Err(MwtError::param(
-                "cycles",
-                format!("must be >= 1, got {}", self.cycles),
-            ));
-        }
-        if let Some(t) = self.tau0 {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(MwtError::param(
-                    "tau0",
-                    format!("must be a finite number > 0, got {t}"),
-                ));
-            }
-        }
-        if !(self.q.is_finite() && self.q > 0.0) {
-            return Err(MwtError::param(
-                "q",
-                format!("must be a finite number > 0, got {}", self.q),
-            ));
-        }
-        MwtError::check_optional_stops(self.time_limit, self.target_weight)?;
-        if self.stagnation == Some(0) {
-            return Err(MwtError::param("stagnation", "must be >= 1 cycle, got 0"));
-        }
-        if self.progress_every < 1 {
-            return Err(MwtError::param("progress_every", "must be >= 1, got 0"));
-        }
-        Ok(())
+    }
+
+    /// The ranges of mwt/solvers/aco.py's declaration, asserted in debug
+    /// builds (the Python boundary checks them, with the error a user reads).
+    pub fn debug_check(&self) {
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        debug_assert!(nonneg(self.alpha) && nonneg(self.beta) && nonneg(self.elitist_weight));
+        debug_assert!(self.rho > 0.0 && self.rho <= 1.0, "rho in (0, 1]");
+        debug_assert!(self.ants >= 1, "ants >= 1");
+        debug_assert!(
+            self.tau0.is_none_or(|t| t.is_finite() && t > 0.0),
+            "tau0 > 0"
+        );
+        debug_assert!(self.q.is_finite() && self.q > 0.0, "q > 0");
+        self.budget().debug_check();
     }
 }
 
@@ -223,47 +146,16 @@ impl AcoParams {
 mod tests {
     use super::*;
 
-    fn err_name(p: AcoParams) -> String {
-        match p.validate() {
-            Err(MwtError::Parameter { name, .. }) => name,
-            other => panic!("expected a parameter error, got {other:?}"),
-        }
-    }
-
     #[test]
-    fn defaults_are_valid_and_bad_values_named() {
-        assert!(AcoParams::default().validate().is_ok());
-        let d = AcoParams::default;
-        assert_eq!(err_name(AcoParams { rho: 0.0, ..d() }), "rho");
-        assert_eq!(err_name(AcoParams { rho: 1.5, ..d() }), "rho");
-        assert!(AcoParams { rho: 1.0, ..d() }.validate().is_ok());
-        assert_eq!(err_name(AcoParams { ants: 0, ..d() }), "ants");
-        assert_eq!(err_name(AcoParams { cycles: 0, ..d() }), "cycles");
-        assert_eq!(err_name(AcoParams { alpha: -1.0, ..d() }), "alpha");
+    fn unknown_names_are_named() {
+        assert!(Criterion::try_from(4).is_err());
+        assert!("x".parse::<Heuristic>().is_err());
+        assert!("2opt".parse::<LocalSearch>().is_err());
+        assert!("some".parse::<CandidateSet>().is_err());
         assert_eq!(
-            err_name(AcoParams {
-                beta: f64::NAN,
-                ..d()
-            }),
-            "beta"
+            "local".parse::<CandidateSet>().unwrap(),
+            CandidateSet::Local
         );
-        assert_eq!(
-            err_name(AcoParams {
-                tau0: Some(0.0),
-                ..d()
-            }),
-            "tau0"
-        );
-        assert_eq!(
-            err_name(AcoParams {
-                stagnation: Some(0),
-                ..d()
-            }),
-            "stagnation"
-        );
-        assert!(Criterion::from_number(4).is_err());
-        assert!(Heuristic::parse("x").is_err());
-        assert!(LocalSearch::parse("2opt").is_err());
-        assert!(CandidateSet::parse("some").is_err());
+        AcoParams::default().debug_check();
     }
 }

@@ -253,8 +253,3 @@ fn solve_face(
         Ok(FaceResult::Holes(sol))
     }
 }
-
-/// Sum of `edges`' weights as a double-double (for tests comparing optima).
-pub fn weight_dd_of(ps: &PointSet, edges: &[Edge], w: Weight) -> Dd {
-    precise::sum_dd(edges.iter().map(|e| weight_dd(w, ps.p(e.a()), ps.p(e.b()))))
-}

@@ -280,14 +280,8 @@ impl Search<'_> {
                 for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
                     let k = first + k;
                     if k != p_idx {
-                        let (phi, len) = add_witness(
-                            p,
-                            r,
-                            theta,
-                            &self.factor,
-                            &mut sc.left,
-                            &mut sc.right,
-                        );
+                        let (phi, len) =
+                            add_witness(p, r, theta, &self.factor, &mut sc.left, &mut sc.right);
                         sc.seen.push((k as u32, phi, len));
                     }
                 }

@@ -31,35 +31,35 @@ impl EmptyTriangles {
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
         let chunk = |c: usize| {
-                let mut out = Vec::new();
-                for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
-                    let e = g.edges[e_ab];
-                    let (a, b) = (e.a(), e.b());
-                    let e_ab = e_ab as u32;
-                    for &(c, e_ac) in g.neighbours(a) {
-                        let c = c as usize;
-                        if c <= b {
-                            continue;
-                        }
-                        let Some(e_bc) = g.edge_id(b, c) else {
-                            continue;
-                        };
-                        let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
-                            Ordering::Equal => continue,
-                            Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
-                            Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
-                        };
-                        if is_empty(pts, grid, tri) {
-                            // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
-                            out.push([
-                                slot(sd[0], tri[0]),
-                                slot(sd[1], tri[1]),
-                                slot(sd[2], tri[2]),
-                            ]);
-                        }
+            let mut out = Vec::new();
+            for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
+                let e = g.edges[e_ab];
+                let (a, b) = (e.a(), e.b());
+                let e_ab = e_ab as u32;
+                for &(c, e_ac) in g.neighbours(a) {
+                    let c = c as usize;
+                    if c <= b {
+                        continue;
+                    }
+                    let Some(e_bc) = g.edge_id(b, c) else {
+                        continue;
+                    };
+                    let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
+                        Ordering::Equal => continue,
+                        Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
+                        Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
+                    };
+                    if is_empty(pts, grid, tri) {
+                        // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
+                        out.push([
+                            slot(sd[0], tri[0]),
+                            slot(sd[1], tri[1]),
+                            slot(sd[2], tri[2]),
+                        ]);
                     }
                 }
-                out
+            }
+            out
         };
         // Blocks of chunks, appended in order: the parallel parts of one
         // block at a time are held twice (not all triangles), and the list is

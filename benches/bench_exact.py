@@ -7,7 +7,9 @@ fresh process (so the peak resident set, its ``VmHWM``, is the solve's own):
 - ``old``: the solver as it was before issue 15 (commit ``OLD_COMMIT``), built
   once from ``git archive`` into ``bench-out/.exact-old`` with the same driver
   (single threaded). ``MWT_BENCH_EXACT_OLD=0`` skips it (the old figures of
-  2026-12-16 are in docs/exact.md).
+  2026-12-16 are in docs/exact.md); ``MWT_BENCH_EXACT_OLD_TIMEOUT`` (default
+  1200 s) stops an old case that runs longer. Every row is also appended to
+  ``bench-out/exact_rows.jsonl`` as it is measured.
 
 Sets: uniform points in [0, 1000]^2 (numpy seed 1) at 10^4, 10^5, 10^6; the
 TSPLIB files usa13509 and d15112 (duplicates dropped) from
@@ -97,13 +99,23 @@ def _sets(quick: bool, tmp: Path) -> list[tuple[str, str, Path]]:
     return out
 
 
-def _run(binary: Path, data: Path, weight: str, threads: int) -> dict:
+def _run(binary: Path, data: Path, weight: str, threads: int, timeout: float | None) -> dict:
+    """One solve in a fresh process; ``{"timeout": s}`` if it ran out of time."""
     proc = subprocess.Popen(
         [str(binary), str(data), weight, str(threads)], stdout=subprocess.PIPE, text=True
     )
-    out = proc.stdout.read() if proc.stdout else ""
-    _, status, usage = os.wait4(proc.pid, 0)
+    t0 = time.monotonic()
+    while True:  # the driver prints one short line, so the pipe never fills
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
+        if timeout is not None and time.monotonic() - t0 > timeout:
+            proc.kill()
+            os.wait4(proc.pid, 0)
+            return {"timeout": timeout}
+        time.sleep(0.05)
     proc.returncode = os.waitstatus_to_exitcode(status)
+    out = proc.stdout.read() if proc.stdout else ""
     if proc.returncode != 0:
         raise RuntimeError(f"{binary} {data} {weight} {threads}: exit {proc.returncode}")
     r = json.loads(out)
@@ -118,6 +130,8 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
     out.mkdir(exist_ok=True)
     new = _cargo_example(ROOT, ROOT / "target")
     old = _old_driver(out) if os.environ.get("MWT_BENCH_EXACT_OLD", "1") != "0" else None
+    # The old solver is slow on clustered points: each old case gets this many seconds.
+    old_timeout = float(os.environ.get("MWT_BENCH_EXACT_OLD_TIMEOUT", "1200"))
     rows: list[dict] = []
     prev: dict[tuple[str, int], dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -126,7 +140,19 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
             builds += [("new", new, 1), ("new", new, 2)]
             old_hash = None
             for build, binary, threads in builds:
-                r = _run(binary, data, weight, threads)
+                r = _run(binary, data, weight, threads, old_timeout if build == "old" else None)
+                if "timeout" in r:
+                    rows.append(
+                        {
+                            "set": name,
+                            "weight": weight,
+                            "build": build,
+                            "threads": threads,
+                            "total_s": f"> {r['timeout']:.0f} (stopped)",
+                        }
+                    )
+                    print(f"  {name} {build} t={threads}: stopped after {r['timeout']:.0f} s")
+                    continue
                 r["total_s"] = r["seconds"]
                 if build == "old":
                     old_hash = r["hash"]
@@ -155,6 +181,8 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
                 if name.startswith("uniform") and weight == "euclidean":
                     prev[key] = r
                 rows.append(row)
+                with open(out / "exact_rows.jsonl", "a") as f:  # kept if a later case fails
+                    f.write(json.dumps(row) + "\n")
                 print(
                     f"  {name} {build} t={threads}: {r['seconds']:.2f} s, "
                     f"{r['peak_mib']:.0f} MiB, load {os.getloadavg()[0]:.1f}",

@@ -14,7 +14,7 @@ from typing import Any
 from mwt.result import Result
 
 # The registered solvers: one module each, registering itself on import.
-from mwt.solvers import aco, baselines, exact, ga  # noqa: E402, F401, I001
+from mwt.solvers import aco, baselines, exact, ga, hc, sa  # noqa: E402, F401, I001
 from mwt.solvers.params import ParamSpec
 from mwt.solvers.protocol import SolverInterrupted
 from mwt.solvers.registry import SOLVERS, SolverSpec, get_solver

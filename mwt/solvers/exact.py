@@ -37,11 +37,21 @@ PARAMS = (
         doc="auto: diamond test for euclidean, all pairs for squared; all_pairs: either "
         "weight, n <= 1500",
     ),
+    ParamSpec(
+        "threads",
+        int,
+        0,
+        low=0,
+        tunable=False,
+        key_omit_default=True,
+        doc="worker threads, 0 = every core in the affinity mask; the edge set is the "
+        "same whatever the value",
+    ),
 )
 
 
 def _exact(pts: np.ndarray, weight: str, seed: Any, p: Any, progress: Any) -> dict[str, Any]:
-    edges, info = _core.exact_mwt(pts, weight, p.time_limit, p.candidates)
+    edges, info = _core.exact_mwt(pts, weight, p.time_limit, p.candidates, p.threads)
     info = dict(info)
     skeleton = info.pop("skeleton")
     info["skeleton"] = skeleton

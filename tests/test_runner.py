@@ -300,3 +300,23 @@ def test_per_instance_precomputation_is_reused_across_runs(tmp_path, monkeypatch
     s = run_study(compose_study(tmp_path, study))
     assert (s.done, s.failed) == (40, 0)
     assert len(built) == 10
+
+
+def test_stored_configs_with_other_kinds_null_fields_still_plan(tmp_path):
+    # Study configs written before the per-kind instance schemas carry every kind's
+    # fields, unused ones null; re-planning them (the report does) must still work.
+    from mwt.runner.instances import InstanceConfigError, checked_instance_conf
+
+    old = {
+        "kind": "collection",
+        "name": "LD",
+        "ids": ["LD40-1"],
+        "seed": None,
+        "params": {},
+        "path": None,
+        "dedupe": False,
+        "items": [],
+    }
+    assert checked_instance_conf(old)["ids"] == ["LD40-1"]
+    with pytest.raises(InstanceConfigError, match="not a field of instance kind 'collection'"):
+        checked_instance_conf({**old, "seed": 3})

@@ -47,6 +47,19 @@ def _ints(value: Any, what: str, *, minimum: int) -> list[int]:
     return out
 
 
+#: The defaults of the one instance class of mwt before per-kind schemas.
+_LEGACY_UNSET: dict[str, Any] = {
+    "n": None,
+    "seed": None,
+    "params": {},
+    "name": "LD",
+    "ids": None,
+    "path": None,
+    "dedupe": False,
+    "items": [],
+}
+
+
 def checked_instance_conf(conf: Mapping[str, Any], where: str = "instance") -> dict[str, Any]:
     """``conf`` merged onto its kind's schema (defaults filled in, names and types
     checked), as a plain dict; InstanceConfigError naming the field otherwise."""
@@ -59,6 +72,10 @@ def checked_instance_conf(conf: Mapping[str, Any], where: str = "instance") -> d
         raise InstanceConfigError(
             f"{where}.kind: unknown kind {kind!r}; choose one of {', '.join(instance_kinds())}"
         ) from None
+    # Configs stored by mwt before the per-kind schemas (schema-1 studies) carry
+    # every kind's fields at the old single class's defaults: those mean "not set".
+    fields = {f.name for f in dataclasses.fields(schema)}
+    conf = {k: v for k, v in conf.items() if k in fields or _LEGACY_UNSET.get(k, ...) != v}
     try:
         merged = OmegaConf.merge(OmegaConf.structured(schema), dict(conf))
     except OmegaConfBaseException as e:

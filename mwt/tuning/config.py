@@ -16,8 +16,6 @@ from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 
-from mwt.runner.config import InstanceConf
-
 # OmegaConf needs typing.Optional in structured configs (hence the noqa: UP045).
 
 
@@ -91,7 +89,8 @@ class StorageConf:
 class ValidationConf:
     """Held-out comparison: tuned vs the papers' settings vs the declared defaults."""
 
-    instance: InstanceConf = field(default_factory=InstanceConf)
+    #: an instance config of any kind (checked against its kind's schema when planned)
+    instance: Any = None
     repeats: int = 30
     seed0: int = 0
     #: named settings to compare with the tuned one (solver parameters over the budget);
@@ -121,7 +120,8 @@ class TuneConf:
     repeats: int = 2
     seed0: int = 0
     seeds: Optional[list[int]] = None  # noqa: UP045
-    instance: InstanceConf = field(default_factory=InstanceConf)
+    #: an instance config of any kind (checked against its kind's schema when planned)
+    instance: Any = None
     solver: Any = None
     #: per-run budget shared by every trial and every validated setting (cycles, ...)
     budget: dict[str, Any] = field(default_factory=dict)

@@ -32,6 +32,37 @@ def ga_solve(
     params: dict[str, Any],
     progress: Callable[[int, int, float], object] | None = None,
 ) -> dict[str, Any]: ...
+def sa_solve(
+    points: npt.NDArray[np.float64],
+    weight: str,
+    seed: int,
+    *,
+    start: str,
+    t0: float | None,
+    p0: float,
+    alpha: float,
+    sweeps: float,
+    t_final_ratio: float,
+    stagnation: int | None,
+    max_evaluations: int | None,
+    time_limit: float | None,
+    target_weight: float | None,
+    progress_every: int = 1,
+    progress: Callable[[int, int, float], object] | None = None,
+) -> dict[str, Any]: ...
+def hc_solve(
+    points: npt.NDArray[np.float64],
+    weight: str,
+    seed: int,
+    *,
+    start: str,
+    variant: str,
+    max_evaluations: int | None,
+    time_limit: float | None,
+    target_weight: float | None,
+    progress_every: int = 1,
+    progress: Callable[[int, int, float], object] | None = None,
+) -> dict[str, Any]: ...
 
 class AcoInstance:
     """ACO precomputation of one point set (start edges, candidates, conflicts)."""
@@ -69,4 +100,5 @@ def exact_mwt(
     weight: str,
     time_limit: float | None = None,
     candidates: str = "auto",
+    threads: int = 0,
 ) -> tuple[npt.NDArray[np.int32], dict[str, Any]]: ...

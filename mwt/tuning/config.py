@@ -120,7 +120,7 @@ class TuneConf:
     repeats: int = 2
     seed0: int = 0
     seeds: Optional[list[int]] = None  # noqa: UP045
-    #: typed by the chosen conf/instance/<kind>.yaml's schema (the runner's)
+    #: an instance config of any kind (checked against its kind's schema when planned)
     instance: Any = None
     solver: Any = None
     #: per-run budget shared by every trial and every validated setting (cycles, ...)

@@ -41,6 +41,7 @@ pub mod triangulation;
 // Solvers: one folder each.
 pub mod aco;
 pub mod exact;
+pub mod flip_search;
 pub mod ga;
 
 #[cfg(test)]

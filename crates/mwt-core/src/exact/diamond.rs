@@ -6,27 +6,34 @@
 //! to pi/4.6 (about 39.13 degrees). An edge pq survives if at least one of its
 //! two triangles is empty. The test is for the Euclidean weight only.
 //!
-//! Implementation (near O(n log n) on uniform points): a bucket grid; for each
-//! point p the cells are visited in rings of growing Chebyshev distance.
-//! Every point r seen so far is a *witness*: in polar coordinates (d, phi)
-//! around p it lies strictly inside the left triangle of every edge pq whose
-//! direction alpha satisfies 0 < phi - alpha < theta and whose length exceeds
+//! Implementation (linear work on uniform points, in parallel over the
+//! points): for each point p a nearest-first search over a 2-d tree
+//! ([`KdTree`]; Haas 2018 searches a quadtree the same way). Every point r
+//! seen is a *witness*: in polar coordinates (d, phi) around p it lies
+//! strictly inside the left triangle of every edge pq whose direction alpha
+//! satisfies 0 < phi - alpha < theta and whose length exceeds
 //! d / sin(theta) (the angle at q is below theta once
 //! |pq| > d sin(beta + theta) / sin(theta), beta = phi - alpha), and likewise
 //! on the right for 0 < alpha - phi < theta. Directions are cut into angular
 //! bins; a bin is *dead* beyond the larger of its left and right witness
-//! distances. The ring search stops once every bin is dead (or leaves the
-//! bounding box) beyond the radius that has been searched completely, so the
-//! unseen points q need no test. Seen pairs get the explicit test.
+//! distances. The search stops once every bin that can hold a partner q
+//! (q after p in (x, y) order) is dead (or leaves the bounding box) beyond the
+//! radius searched completely, so the unseen points q need no test; subtrees
+//! whose directions meet no open bin are skipped. Seen pairs get the
+//! explicit test.
 //!
 //! Conservative: every margin (angles, lengths, the inside test) errs on the
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
+use crate::exact::kd_tree::{KdTree, Node};
 use crate::geometry::hull::hull_edges;
-use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::points::{BBox, Edge, Point, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
 use crate::index::range_grid::RangeGrid;
+use rayon::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::f64::consts::PI;
 
 /// Base angle of the diamond test (Drysdale, McElfresh & Snoeyink): pi/4.6.
@@ -62,7 +69,8 @@ fn clearly_in_left_triangle(p: Point, q: Point, r: Point, tan_t: f64) -> bool {
 }
 
 /// Diamond-test survivors of all pairs, plus all convex hull edges, sorted.
-/// Never contains an edge that passes through a third input point.
+/// Never contains an edge that passes through a third input point. Runs on
+/// the current rayon pool (the result does not depend on its size).
 pub fn diamond_candidates(ps: &PointSet) -> Vec<Edge> {
     diamond_candidates_with_angle(ps, DIAMOND_ANGLE)
 }
@@ -70,147 +78,310 @@ pub fn diamond_candidates(ps: &PointSet) -> Vec<Edge> {
 /// As [`diamond_candidates`] with another base angle in (0, pi/2) (a smaller
 /// angle keeps more edges; pi/8 is Das & Joseph's original test).
 pub fn diamond_candidates_with_angle(ps: &PointSet, theta: f64) -> Vec<Edge> {
-    let pts = ps.points();
-    let n = pts.len();
-    let grid = RangeGrid::new(pts, 1.0);
-    // Shrink the angle a little: a smaller diamond is conservative.
-    let theta = theta * (1.0 - 1e-9);
-    let tan_t = theta.tan();
-    let factor = witness_factors(theta);
-    let cmin = grid.cmin();
-    let max_ring = grid.nx.max(grid.ny);
-    let mut out: Vec<Edge> = Vec::new();
-    let mut seen: Vec<u32> = Vec::new();
-    let mut polar: Vec<(f64, f64)> = Vec::new();
-    let mut pending: Vec<Vec<(u32, f64, f64)>> = vec![Vec::new(); BINS];
-    let mut left = [f64::INFINITY; BINS];
-    let mut right = [f64::INFINITY; BINS];
-    let mut reach = [0.0f64; BINS];
-    for p_idx in 0..n {
-        let p = pts[p_idx];
-        left.fill(f64::INFINITY);
-        right.fill(f64::INFINITY);
-        for (b, r) in reach.iter_mut().enumerate() {
-            *r = sector_reach(&grid, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
-        }
-        seen.clear();
-        polar.clear();
-        let (pix, piy) = (grid.ix(p.x) as isize, grid.iy(p.y) as isize);
-        let mut next_refine: isize = 8;
-        let mut settled = [false; BINS];
-        for k in 0..=max_ring as isize {
-            // Far out (only points near the boundary get here) skip points
-            // whose whole neighbourhood of bins (+-(theta + a bin)) is settled:
-            // they are neither needed as witnesses nor as partners q.
-            let skip_settled = k >= 8;
-            for_ring(&grid, pix, piy, k, |i| {
-                if skip_settled {
-                    let r = pts[i as usize];
-                    let mut a = (r.y - p.y).atan2(r.x - p.x);
-                    if a < 0.0 {
-                        a += 2.0 * PI;
-                    }
-                    let lo = floor_i((a - theta - BIN_W - 1e-6) / BIN_W);
-                    let hi = floor_i((a + theta + BIN_W + 1e-6) / BIN_W);
-                    if (lo..=hi).all(|b| settled[b.rem_euclid(BINS as i64) as usize]) {
-                        return;
-                    }
-                }
-                if i as usize != p_idx {
-                    seen.push(i);
-                    polar.push(add_witness(
-                        p,
-                        pts[i as usize],
-                        theta,
-                        &factor,
-                        &mut left,
-                        &mut right,
-                    ));
-                }
-            });
-            // All points at distance < k * cmin have now been seen.
-            let searched = k as f64 * cmin;
-            // The bisecting check costs O(seen): run it on a geometric
-            // schedule of rings (6, 8, 11, 15, ...) so its total stays linear.
-            let refine_now = k >= next_refine;
-            if refine_now {
-                next_refine = (k * 4 / 3).max(k + 1);
-            }
-            // A bin once settled stays settled: reach is fixed and the kill
-            // distances only shrink as witnesses are added.
-            let mut done = true;
-            for b in 0..BINS {
-                if settled[b] {
-                    continue;
-                }
-                let ok = reach[b] < searched
-                    || left[b].max(right[b]) < searched
-                    || (refine_now && {
-                        let lo = b as f64 * BIN_W;
-                        let wit: Vec<(f64, f64)> = polar
-                            .iter()
-                            .copied()
-                            .filter(|&(phi, _)| wrap(phi - lo).abs() <= BIN_W + theta + 1e-6)
-                            .collect();
-                        interval_done(&grid, p, lo, BIN_W, searched, &wit, theta, 4)
-                    });
-                if ok {
-                    settled[b] = true;
-                } else {
-                    done = false;
-                    break;
-                }
-            }
-            if done {
-                break;
-            }
-        }
-        // Pairs pq (q > p) not killed by the coarse bins, grouped per bin.
-        for v in pending.iter_mut() {
-            v.clear();
-        }
-        for (k, &q_idx) in seen.iter().enumerate() {
-            if (q_idx as usize) < p_idx {
-                continue;
-            }
-            let (ang, len) = polar[k];
-            let b = ((ang / BIN_W) as usize).min(BINS - 1);
-            let lo = b as f64 * BIN_W;
-            let hi = lo + BIN_W;
-            if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > left[b].max(right[b]) {
-                continue;
-            }
-            pending[b].push((q_idx, ang, len));
-        }
-        for (b, qs) in pending.iter().enumerate() {
-            if qs.is_empty() {
-                continue;
-            }
-            let lo = b as f64 * BIN_W;
-            let mut keep: Vec<u32> = Vec::new();
-            if qs.len() <= REFINE_MIN {
-                keep.extend(qs.iter().map(|q| q.0));
-            } else {
-                // Many pairs left in one bin (typically along the hull): refine
-                // the bin with the witnesses that can cover part of it.
-                let wit: Vec<(f64, f64)> = polar
-                    .iter()
-                    .copied()
-                    .filter(|&(phi, _)| wrap(phi - lo).abs() <= BIN_W + theta + 1e-6)
-                    .collect();
-                refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
-            }
-            for q_idx in keep {
-                if survives_explicit(&grid, pts, p_idx, q_idx as usize, tan_t, theta) {
-                    out.push(Edge::new(p_idx as u32, q_idx));
-                }
-            }
-        }
+    let tree = KdTree::new(ps.points());
+    let mut out = diamond_in_tree(&tree, theta);
+    for e in out.iter_mut() {
+        *e = Edge::new(tree.order[e.a()], tree.order[e.b()]);
     }
     out.extend(hull_edges(ps));
     out.sort_unstable();
     out.dedup();
     out
+}
+
+/// The diamond survivors (hull edges not added) in the tree's indices, each
+/// pair once, found from its lexicographically smaller endpoint.
+pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
+    let n = tree.len();
+    if n < 2 {
+        return Vec::new();
+    }
+    let bbox = BBox::of(&tree.pts);
+    let (w, h) = bbox.extent();
+    // Shrink the angle a little: a smaller diamond is conservative.
+    let theta = theta * (1.0 - 1e-9);
+    // Mean distance between neighbours on uniform points.
+    let spacing = (w * h / n as f64).sqrt();
+    let search = Search {
+        tree,
+        grid: RangeGrid::new(&tree.pts, 1.0),
+        theta,
+        tan_t: theta.tan(),
+        factor: witness_factors(theta),
+        bbox,
+        first_refine: 8.0 * spacing,
+        check_step: 0.25 * spacing,
+        prune_from: 3.0 * spacing,
+    };
+    const CHUNK: usize = 256;
+    let chunks: Vec<Vec<Edge>> = (0..n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map_init(Scratch::default, |sc, c| {
+            let mut out = Vec::new();
+            for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                search.point(p, sc, &mut out);
+            }
+            out
+        })
+        .collect();
+    chunks.concat()
+}
+
+/// Bins of the directions a point's partners can have: q lexicographically
+/// after p means direction in [-pi/2, pi/2], bins 48..=63 and 0..=16, plus
+/// one bin of slack on either side against rounding of the angle.
+const TARGET: u64 = !(((1u64 << 29) - 1) << 18);
+
+/// Bins within reach of a witness for bin 0's left side (bins 0..=8), as a mask.
+const SIDE_SPAN: u64 = (1u64 << 9) - 1;
+
+struct Scratch {
+    left: [f64; BINS],
+    right: [f64; BINS],
+    /// Points seen: (tree index, angle in [0, 2 pi), distance).
+    seen: Vec<(u32, f64, f64)>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    pending: Vec<Vec<(u32, f64, f64)>>,
+    wit: Vec<(f64, f64)>,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            left: [f64::INFINITY; BINS],
+            right: [f64::INFINITY; BINS],
+            seen: Vec::new(),
+            heap: BinaryHeap::new(),
+            pending: Vec::new(),
+            wit: Vec::new(),
+        }
+    }
+}
+
+struct Search<'a> {
+    tree: &'a KdTree,
+    /// Grid over the same points, for the explicit test of short pairs.
+    grid: RangeGrid,
+    theta: f64,
+    tan_t: f64,
+    factor: Vec<f64>,
+    bbox: BBox,
+    first_refine: f64,
+    /// Radius step between two checks of the bins.
+    check_step: f64,
+    /// Radius from which subtrees in closed directions are skipped.
+    prune_from: f64,
+}
+
+impl Search<'_> {
+    /// The diamond survivors pq with q lexicographically after p = `p_idx`.
+    ///
+    /// Nearest-first search from p over the tree (Haas 2018 searches the same
+    /// way with exact dead sectors): every point r seen is a witness for the
+    /// angular bins around its direction ([`add_witness`]); a bin is *settled*
+    /// once the radius searched completely exceeds its kill distance on both
+    /// sides, or the bin leaves the bounding box, or its bisection by
+    /// [`interval_done`] succeeds. A subtree is skipped when its angular
+    /// extent only meets bins that need neither partners nor witnesses any
+    /// more, so the search follows the few open directions (along the
+    /// boundary) instead of scanning a whole disc. The search ends when every
+    /// partner bin is settled.
+    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) {
+        let tree = self.tree;
+        let pts = &tree.pts;
+        let p = pts[p_idx];
+        let theta = self.theta;
+        sc.left.fill(f64::INFINITY);
+        sc.right.fill(f64::INFINITY);
+        sc.seen.clear();
+        sc.heap.clear();
+        let bb = &self.bbox;
+        let to_boundary = (p.x - bb.x0)
+            .min(bb.x1 - p.x)
+            .min(p.y - bb.y0)
+            .min(bb.y1 - p.y);
+        let mut reach: Option<[f64; BINS]> = None;
+        let mut settled: u64 = !TARGET;
+        let mut needed: u64 = !0;
+        let mut searched = 0.0f64;
+        let mut next_refine = self.first_refine;
+        let mut next_check = 0.0f64;
+        sc.heap.push(Reverse((0, 0)));
+        while let Some(Reverse((d2, node))) = sc.heap.pop() {
+            let d = f64::from_bits(d2).sqrt();
+            if d > searched {
+                // Every point closer than d has been seen or lies in a skipped subtree.
+                searched = d;
+            }
+            if searched >= next_check {
+                // Checking costs O(bins): do it on a schedule of radii.
+                next_check = searched + self.check_step;
+                let refine_now = searched >= next_refine;
+                if refine_now {
+                    next_refine = searched * 4.0 / 3.0;
+                }
+                if reach.is_none() && searched > to_boundary {
+                    let mut r = [f64::INFINITY; BINS];
+                    for (b, rb) in r.iter_mut().enumerate() {
+                        if TARGET >> b & 1 == 1 {
+                            *rb = sector_reach(bb, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
+                        }
+                    }
+                    reach = Some(r);
+                }
+                // A bin once settled stays settled: reach is fixed and the
+                // kill distances only shrink as witnesses are added.
+                let mut open = !settled;
+                while open != 0 {
+                    let b = open.trailing_zeros() as usize;
+                    open &= open - 1;
+                    let ok = reach.is_some_and(|r| r[b] < searched)
+                        || sc.left[b].max(sc.right[b]) < searched
+                        || (refine_now && {
+                            let lo = b as f64 * BIN_W;
+                            sc.wit.clear();
+                            sc.wit.extend(
+                                sc.seen
+                                    .iter()
+                                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
+                                    .map(|s| (s.1, s.2)),
+                            );
+                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, theta, 4)
+                        });
+                    if ok {
+                        settled |= 1 << b;
+                    }
+                }
+                if settled == !0 {
+                    break;
+                }
+                if searched >= self.prune_from {
+                    needed = 0;
+                    let mut open = !settled;
+                    while open != 0 {
+                        let b = open.trailing_zeros() as usize;
+                        open &= open - 1;
+                        needed |= 1 << b;
+                        if sc.left[b] >= searched {
+                            needed |= SIDE_SPAN.rotate_left(b as u32);
+                        }
+                        if sc.right[b] >= searched {
+                            needed |= SIDE_SPAN.rotate_left(((b + BINS - 8) % BINS) as u32);
+                        }
+                    }
+                }
+            }
+            let nd = &tree.nodes[node as usize];
+            if needed != !0 && d2 != 0 && node_bins(p, nd) & needed == 0 {
+                continue;
+            }
+            if nd.is_leaf() {
+                let first = nd.start as usize;
+                for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
+                    let k = first + k;
+                    if k != p_idx {
+                        let (phi, len) =
+                            add_witness(p, r, theta, &self.factor, &mut sc.left, &mut sc.right);
+                        sc.seen.push((k as u32, phi, len));
+                    }
+                }
+            } else {
+                for c in [nd.first, nd.first + 1] {
+                    let dc = tree.nodes[c as usize].dist2(p);
+                    sc.heap.push(Reverse((dc.to_bits(), c)));
+                }
+            }
+        }
+        // Partners not killed by the coarse bins, grouped per bin.
+        if sc.pending.len() != BINS {
+            sc.pending = vec![Vec::new(); BINS];
+        }
+        for v in sc.pending.iter_mut() {
+            v.clear();
+        }
+        for &(q_idx, ang, len) in &sc.seen {
+            let q = pts[q_idx as usize];
+            if (q.x, q.y) <= (p.x, p.y) {
+                continue;
+            }
+            let b = ((ang / BIN_W) as usize).min(BINS - 1);
+            let lo = b as f64 * BIN_W;
+            let hi = lo + BIN_W;
+            if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > sc.left[b].max(sc.right[b]) {
+                continue;
+            }
+            sc.pending[b].push((q_idx, ang, len));
+        }
+        let mut keep: Vec<u32> = Vec::new();
+        for b in 0..BINS {
+            let qs = &sc.pending[b];
+            if qs.is_empty() {
+                continue;
+            }
+            let lo = b as f64 * BIN_W;
+            keep.clear();
+            if qs.len() <= REFINE_MIN {
+                keep.extend(qs.iter().map(|q| q.0));
+            } else {
+                // Many pairs left in one bin (typically along the hull): refine
+                // the bin with the witnesses that can cover part of it.
+                let wit: Vec<(f64, f64)> = sc
+                    .seen
+                    .iter()
+                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
+                    .map(|s| (s.1, s.2))
+                    .collect();
+                refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
+            }
+            for &q_idx in &keep {
+                if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, theta) {
+                    out.push(Edge::new(p_idx as u32, q_idx));
+                }
+            }
+        }
+    }
+}
+
+/// The bins that the directions from p into the box of `nd` meet (with a
+/// margin), as a mask; all bins if p is in the closed box.
+#[inline]
+fn node_bins(p: Point, nd: &Node) -> u64 {
+    if p.x >= nd.x0 && p.x <= nd.x1 && p.y >= nd.y0 && p.y <= nd.y1 {
+        return !0;
+    }
+    let (cx, cy) = (0.5 * (nd.x0 + nd.x1) - p.x, 0.5 * (nd.y0 + nd.y1) - p.y);
+    let c = cy.atan2(cx);
+    let r2 = 0.25 * ((nd.x1 - nd.x0).powi(2) + (nd.y1 - nd.y0).powi(2));
+    let d2 = cx * cx + cy * cy;
+    if d2 > 16.0 * r2 {
+        // Far box: its directions are within asin(r / d) <= (pi / 2) r / d of the centre's.
+        let half = 0.5 * PI * (r2 / d2).sqrt() * (1.0 + 1e-9);
+        return bin_span(c - half, c + half);
+    }
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for (x, y) in [
+        (nd.x0, nd.y0),
+        (nd.x1, nd.y0),
+        (nd.x1, nd.y1),
+        (nd.x0, nd.y1),
+    ] {
+        let a = wrap((y - p.y).atan2(x - p.x) - c);
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    bin_span(c + lo, c + hi)
+}
+
+/// The bins that the direction interval [lo, hi] meets (with a margin), as a mask.
+#[inline]
+fn bin_span(lo: f64, hi: f64) -> u64 {
+    let first = floor_i((lo - 1e-6) / BIN_W);
+    let last = floor_i((hi + 1e-6) / BIN_W);
+    let count = last - first + 1;
+    if count >= BINS as i64 {
+        return !0;
+    }
+    ((1u64 << count) - 1).rotate_left(first.rem_euclid(BINS as i64) as u32)
 }
 
 /// Record witness r for point p. On the left it lies strictly inside the
@@ -237,9 +408,12 @@ fn add_witness(
     // Left: bins [lo, lo + BIN_W] with phi - theta + eps <= lo, lo + BIN_W <= phi - eps.
     let first = ceil_i((phi - theta + ANG_EPS) / BIN_W);
     let last = floor_i((phi - ANG_EPS) / BIN_W) - 1;
+    // beta_max = phi - b * BIN_W; its offset in whole bins, floor(u - b),
+    // drops by one per bin.
+    let j0 = floor_i(u - first as f64);
+    let jmax = factor.len() as i64 - 1;
     for b in first..=last {
-        // beta_max = phi - b * BIN_W; its offset in whole bins:
-        let j = (floor_i(u - b as f64).max(0) as usize).min(factor.len() - 1);
+        let j = (j0 - (b - first)).clamp(0, jmax) as usize;
         let t = d * factor[j];
         let bb = b.rem_euclid(BINS as i64) as usize;
         if t < left[bb] {
@@ -249,9 +423,10 @@ fn add_witness(
     // Right: bins with phi + eps <= lo, lo + BIN_W <= phi + theta - eps.
     let first = ceil_i((phi + ANG_EPS) / BIN_W);
     let last = floor_i((phi + theta - ANG_EPS) / BIN_W) - 1;
+    // beta_max = (b + 1) * BIN_W - phi; floor((b + 1) - u) grows by one per bin.
+    let j0 = floor_i((first + 1) as f64 - u);
     for b in first..=last {
-        // beta_max = (b + 1) * BIN_W - phi.
-        let j = (floor_i((b + 1) as f64 - u).max(0) as usize).min(factor.len() - 1);
+        let j = (j0 + (b - first)).clamp(0, jmax) as usize;
         let t = d * factor[j];
         let bb = b.rem_euclid(BINS as i64) as usize;
         if t < right[bb] {
@@ -267,7 +442,7 @@ fn add_witness(
 /// boundary, where a whole bin cannot be covered by one witness).
 #[allow(clippy::too_many_arguments)]
 fn interval_done(
-    g: &RangeGrid,
+    g: &BBox,
     p: Point,
     lo: f64,
     w: f64,
@@ -412,7 +587,7 @@ fn witness_factors(theta: f64) -> Vec<f64> {
 
 /// An upper bound on the distance from p to the farthest point of the grid's
 /// bounding box inside the angular sector [a0, a1] (p inside the box).
-fn sector_reach(g: &RangeGrid, p: Point, a0: f64, a1: f64) -> f64 {
+fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
     let exit = |a: f64| -> f64 {
         let (c, s) = (a.cos(), a.sin());
         let mut t = f64::INFINITY;
@@ -446,52 +621,60 @@ fn sector_reach(g: &RangeGrid, p: Point, a0: f64, a1: f64) -> f64 {
     r * (1.0 + 1e-6) + (g.x1 - g.x0 + g.y1 - g.y0) * 1e-12
 }
 
-/// Visit the points of the cells at Chebyshev distance exactly k from (cx, cy).
-fn for_ring(g: &RangeGrid, cx: isize, cy: isize, k: isize, mut f: impl FnMut(u32)) {
-    let (nx, ny) = (g.nx as isize, g.ny as isize);
-    let mut visit = |ix: isize, iy: isize| {
-        if ix >= 0 && iy >= 0 && ix < nx && iy < ny {
-            for &i in g.cell_items(ix as usize, iy as usize) {
-                f(i);
-            }
-        }
-    };
-    if k == 0 {
-        visit(cx, cy);
-        return;
-    }
-    for ix in cx - k..=cx + k {
-        visit(ix, cy - k);
-        visit(ix, cy + k);
-    }
-    for iy in cy - k + 1..=cy + k - 1 {
-        visit(cx - k, iy);
-        visit(cx + k, iy);
-    }
-}
-
-/// The explicit diamond test of pq: false if pq passes through a point or if
-/// both triangles clearly contain a point.
+/// The explicit diamond test of pq (tree indices): false if pq passes
+/// through a point or if both triangles clearly contain a point. Each side
+/// is searched over the tree nodes that meet its (slightly enlarged)
+/// triangle, so a long edge costs the points near its diamond, not those of
+/// the diamond's bounding box.
 fn survives_explicit(
-    g: &RangeGrid,
-    pts: &[Point],
+    t: &KdTree,
+    grid: &RangeGrid,
     p_idx: usize,
     q_idx: usize,
     tan_t: f64,
     theta: f64,
 ) -> bool {
+    let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
+    // Apex offset of the triangle on the left of p->q, 1 % higher than the diamond's.
     let h = 0.5 * theta.tan() * 1.01;
     let (ox, oy) = (-(q.y - p.y) * h, (q.x - p.x) * h);
     let lx = p.x.min(q.x).min(mx + ox).min(mx - ox);
     let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);
     let ly = p.y.min(q.y).min(my + oy).min(my - oy);
     let hy = p.y.max(q.y).max(my + oy).max(my - oy);
+    if (hx - lx) * (hy - ly) <= 64.0 * grid.cx * grid.cy {
+        // Short pair: the grid cells under the diamond's box.
+        return survives_in_box(grid, pts, p_idx, q_idx, tan_t, (lx, ly, hx, hy));
+    }
+    let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
+    let ends = (p_idx, q_idx);
+    match scan_side(t, ends, p, q, Point::new(mx + ox, my + oy), tan_t, eps) {
+        Side::Through => false,
+        // The left triangle is empty; its scan saw every point of the
+        // segment pq (the segment is a side of it) and found none.
+        Side::Empty => true,
+        Side::Full => {
+            scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty
+        }
+    }
+}
+
+/// The explicit test over the grid cells under the diamond's box `bx`.
+fn survives_in_box(
+    g: &RangeGrid,
+    pts: &[Point],
+    p_idx: usize,
+    q_idx: usize,
+    tan_t: f64,
+    bx: (f64, f64, f64, f64),
+) -> bool {
+    let (p, q) = (pts[p_idx], pts[q_idx]);
     let mut left_full = false;
     let mut right_full = false;
     let mut through = false;
-    g.for_each_in_box(lx, ly, hx, hy, |i| {
+    g.for_each_in_box(bx.0, bx.1, bx.2, bx.3, |i| {
         let i = i as usize;
         if through || (left_full && right_full) || i == p_idx || i == q_idx {
             return;
@@ -512,6 +695,83 @@ fn survives_explicit(
         }
     });
     !(through || (left_full && right_full))
+}
+
+#[derive(PartialEq, Eq)]
+enum Side {
+    /// A point lies on the open segment pq.
+    Through,
+    /// A point lies clearly inside the triangle.
+    Full,
+    /// Neither.
+    Empty,
+}
+
+/// Scan the triangle a, b, apex (ccw) on the left of a->b, where {a, b} are
+/// the points `ends` of the pair, over the tree nodes that meet it.
+fn scan_side(
+    t: &KdTree,
+    ends: (usize, usize),
+    a: Point,
+    b: Point,
+    apex: Point,
+    tan_t: f64,
+    eps: f64,
+) -> Side {
+    let pts = &t.pts;
+    let tri = [a, b, apex];
+    let mut through = false;
+    let hit = t.any_in_nodes(
+        |nd| box_meets_triangle(nd, &tri, eps),
+        |i| {
+            if i == ends.0 || i == ends.1 {
+                return false;
+            }
+            let r = pts[i];
+            // Float filter first: only near-collinear points need the exact test.
+            let cross = (b.x - a.x) * (r.y - a.y) - (b.y - a.y) * (r.x - a.x);
+            let sc =
+                (b.x - a.x).abs().max((b.y - a.y).abs()) * (r.x - a.x).abs().max((r.y - a.y).abs());
+            if cross.abs() <= 1e-12 * sc && point_in_segment_interior(a, b, r) {
+                through = true;
+                return true;
+            }
+            clearly_in_left_triangle(a, b, r, tan_t)
+        },
+    );
+    match (hit, through) {
+        (_, true) => Side::Through,
+        (true, false) => Side::Full,
+        (false, false) => Side::Empty,
+    }
+}
+
+/// Can the box of `nd` meet the ccw triangle `tri` (grown by `eps`)? A
+/// separating-axis test: false only if the box lies beyond one of the
+/// triangle's sides or outside its bounding box.
+#[inline]
+pub(crate) fn box_meets_triangle(nd: &Node, tri: &[Point; 3], eps: f64) -> bool {
+    let lx = tri[0].x.min(tri[1].x).min(tri[2].x) - eps;
+    let hx = tri[0].x.max(tri[1].x).max(tri[2].x) + eps;
+    let ly = tri[0].y.min(tri[1].y).min(tri[2].y) - eps;
+    let hy = tri[0].y.max(tri[1].y).max(tri[2].y) + eps;
+    if nd.x0 > hx || nd.x1 < lx || nd.y0 > hy || nd.y1 < ly {
+        return false;
+    }
+    for k in 0..3 {
+        let (u, v) = (tri[k], tri[(k + 1) % 3]);
+        let (ex, ey) = (v.x - u.x, v.y - u.y);
+        let len = ex.abs() + ey.abs();
+        // Largest of cross(e, c - u) over the corners c: the box is outside
+        // if even that is below -eps * len (all corners strictly right of u->v).
+        let cx = if ey < 0.0 { nd.x1 } else { nd.x0 };
+        let cy = if ex > 0.0 { nd.y1 } else { nd.y0 };
+        let best = ex * (cy - u.y) - ey * (cx - u.x);
+        if best < -eps * len {
+            return false;
+        }
+    }
+    true
 }
 
 #[cfg(test)]
@@ -611,6 +871,21 @@ mod tests {
         }
         let ps = PointSet::new(pts).unwrap();
         same(&diamond_candidates(&ps), &brute(&ps));
+    }
+
+    #[test]
+    fn same_edges_whatever_the_thread_count() {
+        let ps = uniform(3000, 5);
+        let on = |t: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap()
+                .install(|| diamond_candidates(&ps))
+        };
+        let one = on(1);
+        assert_eq!(one, on(3));
+        assert_eq!(one, on(2));
     }
 
     #[test]

@@ -18,6 +18,7 @@ pub mod empty_triangles;
 pub mod faces;
 pub mod graph;
 pub mod holes;
+pub mod kd_tree;
 pub mod lmt_skeleton;
 pub mod polygon_dp;
 pub mod precise;
@@ -27,9 +28,11 @@ use crate::geometry::hull::convex_hull;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Weight};
 use crate::index::range_grid::RangeGrid;
-use candidates::{candidate_edges, CandidateMode};
+use candidates::{candidate_edges_in_tree, CandidateMode};
 pub use certificate::Certificate;
-use precise::weight_dd;
+use kd_tree::KdTree;
+use precise::{weight_dd, Dd};
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Options of the exact solver.
@@ -38,6 +41,9 @@ pub struct ExactOptions {
     /// Seconds for the branch and bound on non-simple faces; `None` = no limit.
     pub time_limit: Option<f64>,
     pub candidates: CandidateMode,
+    /// Worker threads; 0 = every core in the affinity mask. The result does
+    /// not depend on it.
+    pub threads: usize,
 }
 
 impl Default for ExactOptions {
@@ -45,6 +51,7 @@ impl Default for ExactOptions {
         ExactOptions {
             time_limit: None,
             candidates: CandidateMode::Auto,
+            threads: 0,
         }
     }
 }
@@ -59,8 +66,21 @@ pub struct ExactSolution {
     pub skeleton: Vec<Edge>,
 }
 
-/// Solve the MWT of `ps` under weight `w`.
+/// Solve the MWT of `ps` under weight `w`, on `opt.threads` worker threads.
 pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<ExactSolution> {
+    let threads = if opt.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |t| t.get())
+    } else {
+        opt.threads
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| MwtError::Invalid(format!("cannot start {threads} worker threads: {e}")))?;
+    pool.install(|| solve_on_pool(ps, w, opt))
+}
+
+fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<ExactSolution> {
     if let Some(t) = opt.time_limit {
         if !(t.is_finite() && t >= 0.0) {
             return Err(MwtError::param(
@@ -75,36 +95,55 @@ pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Ex
     let n = pts.len();
     let mut cert = Certificate::default();
 
-    let cand = candidate_edges(ps, w, opt.candidates)?;
+    // Phases 1-3 run on the points in the 2-d tree's spatial order (memory
+    // locality); their results are sets (candidates, empty triangles) or the
+    // unique fixed point of the elimination (LMT), so they do not depend on
+    // the numbering. The faces are solved in the input numbering, as before.
+    let tree = KdTree::new(pts);
+    let order = &tree.order;
+    let mut rank = vec![0u32; n];
+    for (k, &i) in order.iter().enumerate() {
+        rank[i as usize] = k as u32;
+    }
+    let hull = convex_hull(ps);
+    let hull_t: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
+    let spts = &tree.pts;
+    let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
-    let grid = RangeGrid::new(pts, 2.0);
+    let grid = RangeGrid::new(spts, 2.0);
     let g = graph::CandidateGraph::new(n, cand);
-    let tris = empty_triangles::EmptyTriangles::build(pts, &g, &grid);
+    let tris = empty_triangles::EmptyTriangles::build(spts, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
 
-    let hull = convex_hull(ps);
     let mut fixed = vec![false; g.edges.len()];
-    for i in 0..hull.len() {
-        let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
-        let id = g
-            .edge_id(a, b)
-            .ok_or_else(|| MwtError::Invalid(format!("hull edge ({a}, {b}) is not a candidate")))?;
+    for i in 0..hull_t.len() {
+        let (a, b) = (hull_t[i], hull_t[(i + 1) % hull_t.len()]);
+        let id = g.edge_id(a, b).ok_or_else(|| {
+            MwtError::Invalid(format!(
+                "hull edge ({}, {}) is not a candidate",
+                order[a], order[b]
+            ))
+        })?;
         fixed[id as usize] = true;
     }
-    let sk = lmt_skeleton::lmt_skeleton(pts, &g, &tris, &fixed, &grid);
+    let sk = lmt_skeleton::lmt_skeleton(spts, &g, &tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
-    let certain: Vec<Edge> = (0..g.edges.len())
+    let to_input = |e: usize| Edge::new(order[g.edges[e].a()], order[g.edges[e].b()]);
+    let mut certain: Vec<Edge> = (0..g.edges.len())
         .filter(|&e| sk.certain[e])
-        .map(|e| g.edges[e])
+        .map(to_input)
         .collect();
-    let optional: Vec<Edge> = (0..g.edges.len())
+    let mut optional: Vec<Edge> = (0..g.edges.len())
         .filter(|&e| sk.alive[e] && !sk.certain[e])
-        .map(|e| g.edges[e])
+        .map(to_input)
         .collect();
+    certain.par_sort_unstable();
+    optional.par_sort_unstable();
     cert.alive_edges = certain.len() + optional.len();
     cert.skeleton_edges = certain.len();
+    drop((tris, g, grid, tree, rank));
     let t3 = Instant::now();
 
     let faces =
@@ -112,51 +151,46 @@ pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Ex
     let mut edges = certain.clone();
     let mut lower = precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
     let mut optimal = true;
-    for f in &faces {
-        if f.is_simple() {
-            let walk = &f.cycles[0];
-            cert.largest_face = cert.largest_face.max(walk.len());
-            if walk.len() == 3 {
+    // The faces are independent: solved in parallel, combined in face order
+    // (so the sums, the edge list and the first error are as sequentially).
+    let solved: Vec<MwtResult<FaceResult>> = faces
+        .par_iter()
+        .with_min_len(64)
+        .map(|f| solve_face(pts, f, w, deadline))
+        .collect();
+    for (f, res) in faces.iter().zip(solved) {
+        match res? {
+            FaceResult::Triangle => {
+                cert.largest_face = cert.largest_face.max(3);
                 cert.triangle_faces += 1;
-                continue;
             }
-            cert.simple_faces += 1;
-            let (dw, diags) =
-                polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
-                    MwtError::Invalid(format!(
-                    "no triangulation of a simple face with {} corners from its {} possible edges",
-                    walk.len(),
-                    f.optional.len()
-                ))
-                })?;
-            lower = lower.add(dw);
-            edges.extend(diags);
-        } else {
-            cert.nonsimple_faces += 1;
-            let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
-            cert.largest_face = cert.largest_face.max(size);
-            let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
-                MwtError::Invalid(format!(
-                    "no triangulation of a face with {} boundary components from its {} possible edges",
+            FaceResult::Simple(dw, diags) => {
+                cert.largest_face = cert.largest_face.max(f.cycles[0].len());
+                cert.simple_faces += 1;
+                lower = lower.add(dw);
+                edges.extend(diags);
+            }
+            FaceResult::Holes(sol) => {
+                cert.nonsimple_faces += 1;
+                let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
+                cert.largest_face = cert.largest_face.max(size);
+                cert.nonsimple_details.push((
                     f.cycles.len() + f.isolated.len(),
-                    f.optional.len()
-                ))
-            })?;
-            cert.nonsimple_details.push((
-                f.cycles.len() + f.isolated.len(),
-                f.optional.len(),
-                sol.leaves,
-                sol.pruned,
-                sol.optimal,
-            ));
-            optimal &= sol.optimal;
-            lower = lower.add(sol.lower_bound);
-            edges.extend(sol.edges);
+                    f.optional.len(),
+                    sol.leaves,
+                    sol.pruned,
+                    sol.optimal,
+                ));
+                optimal &= sol.optimal;
+                lower = lower.add(sol.lower_bound);
+                edges.extend(sol.edges);
+            }
         }
     }
     let t4 = Instant::now();
     edges.sort_unstable();
     let expected = 3 * n - 3 - hull.len();
+    let grid = RangeGrid::new(pts, 2.0);
     certificate::check_triangulation(pts, &edges, expected, &grid).map_err(MwtError::Invalid)?;
     let weight = total_weight(pts, &edges, w);
     let lb = lower.to_f64().min(weight);
@@ -176,4 +210,46 @@ pub fn solve_exact(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Ex
         certificate: cert,
         skeleton: certain,
     })
+}
+
+/// The solution of one skeleton face.
+enum FaceResult {
+    /// Already a triangle: nothing to add.
+    Triangle,
+    /// A simple face: the DP's weight and diagonals.
+    Simple(Dd, Vec<Edge>),
+    /// A face with holes or isolated points: the branch and bound's answer.
+    Holes(holes::FaceSolution),
+}
+
+fn solve_face(
+    pts: &[crate::geometry::points::Point],
+    f: &faces::Face,
+    w: Weight,
+    deadline: Option<Instant>,
+) -> MwtResult<FaceResult> {
+    if f.is_simple() {
+        let walk = &f.cycles[0];
+        if walk.len() == 3 {
+            return Ok(FaceResult::Triangle);
+        }
+        let (dw, diags) =
+            polygon_dp::triangulate_walk(pts, walk, &f.optional, w).ok_or_else(|| {
+                MwtError::Invalid(format!(
+                    "no triangulation of a simple face with {} corners from its {} possible edges",
+                    walk.len(),
+                    f.optional.len()
+                ))
+            })?;
+        Ok(FaceResult::Simple(dw, diags))
+    } else {
+        let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
+            MwtError::Invalid(format!(
+                "no triangulation of a face with {} boundary components from its {} possible edges",
+                f.cycles.len() + f.isolated.len(),
+                f.optional.len()
+            ))
+        })?;
+        Ok(FaceResult::Holes(sol))
+    }
 }

@@ -309,7 +309,6 @@ def test_stored_configs_with_other_kinds_null_fields_still_plan(tmp_path):
 
     old = {
         "kind": "collection",
-        "name": "LD",
         "ids": ["LD40-1"],
         "seed": None,
         "params": {},

@@ -47,12 +47,12 @@ def _ints(value: Any, what: str, *, minimum: int) -> list[int]:
     return out
 
 
-#: The defaults of the one instance class of mwt before per-kind schemas.
+#: The defaults of the one instance class of mwt before per-kind schemas (but its
+#: ``name: LD``, which a generator's config must not carry).
 _LEGACY_UNSET: dict[str, Any] = {
     "n": None,
     "seed": None,
     "params": {},
-    "name": "LD",
     "ids": None,
     "path": None,
     "dedupe": False,

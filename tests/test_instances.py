@@ -300,7 +300,7 @@ def test_a_wrong_instance_parameter_fails_when_composing_or_planning(tmp_path):
     with pytest.raises(
         InstanceConfigError, match=r"instance.name: not a field of instance kind 'uniform'"
     ):
-        resolve_instances({"kind": "uniform", "n": 10, "name": "TSPLIB"})
+        resolve_instances({"kind": "uniform", "n": 10, "name": "LD"})
     with pytest.raises(InstanceConfigError, match="unknown kind 'spiral'; choose one of uniform"):
         resolve_instances({"kind": "spiral", "n": 10})
     with pytest.raises(InstanceConfigError, match="angle.*must be in"):

@@ -23,6 +23,7 @@ use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
 
 /// State of the candidate edges after the elimination loop.
 #[derive(Debug, Clone)]
@@ -164,86 +165,101 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
 }
 
 /// `certain[e]`: alive and crossed by no other alive edge. Segment grid:
-/// every alive edge is registered in the cells under its bounding box.
+/// every alive edge is registered in the cells under its bounding box; a
+/// pair of edges is tested once, from its smaller index, in the lowest cell
+/// common to both boxes (two segments that meet have overlapping boxes, and
+/// the cell of a coordinate is monotone in it, so their cell ranges overlap).
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
     let m = edges.len();
     let nc = grid.nx * grid.ny;
+    // Alive edges, compacted: index k <-> edge ids[k], cell rectangle rect[k].
+    let ids: Vec<u32> = (0..m as u32).filter(|&e| alive[e as usize]).collect();
+    let rect: Vec<[u32; 4]> = ids
+        .par_iter()
+        .with_min_len(4096)
+        .map(|&e| cell_rect(pts, grid, &edges[e as usize]))
+        .collect();
     let mut start = vec![0u32; nc + 1];
-    for (id, e) in edges.iter().enumerate() {
-        if alive[id] {
-            for_each_cell_under(pts, grid, e, |c| start[c + 1] += 1);
-        }
+    for r in &rect {
+        for_each_cell_in(grid, r, |c| start[c + 1] += 1);
     }
     for c in 0..nc {
         start[c + 1] += start[c];
     }
     let mut fill: Vec<u32> = start[..nc].to_vec();
     let mut items = vec![0u32; start[nc] as usize];
-    for (id, e) in edges.iter().enumerate() {
-        if alive[id] {
-            for_each_cell_under(pts, grid, e, |c| {
-                items[fill[c] as usize] = id as u32;
-                fill[c] += 1;
-            });
-        }
+    for (k, r) in rect.iter().enumerate() {
+        for_each_cell_in(grid, r, |c| {
+            items[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        });
     }
-    // Each alive edge looks for a crossing alive edge in its cells (in parallel).
-    let crossed: Vec<bool> = (0..m)
+    drop(fill);
+    // Each cell list is increasing in k. Pairs (k, j), j > k, in parallel
+    // over k; a crossing marks both (the marks are a set: deterministic).
+    let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
+    (0..ids.len())
         .into_par_iter()
         .with_min_len(1024)
-        .map(|id| {
-            if !alive[id] {
-                return false;
+        .for_each(|k| {
+            let r = rect[k];
+            let e = edges[ids[k] as usize];
+            let (p, q) = (pts[e.a()], pts[e.b()]);
+            for iy in r[2]..=r[3] {
+                for ix in r[0]..=r[1] {
+                    let c = iy as usize * grid.nx + ix as usize;
+                    let cell = &items[start[c] as usize..start[c + 1] as usize];
+                    let from = cell.partition_point(|&j| j as usize <= k);
+                    for &j in &cell[from..] {
+                        let s = rect[j as usize];
+                        if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
+                            continue; // tested in another cell
+                        }
+                        let o = edges[ids[j as usize] as usize];
+                        let (u, v) = (pts[o.a()], pts[o.b()]);
+                        if p.x.max(q.x) < u.x.min(v.x)
+                            || u.x.max(v.x) < p.x.min(q.x)
+                            || p.y.max(q.y) < u.y.min(v.y)
+                            || u.y.max(v.y) < p.y.min(q.y)
+                        {
+                            continue; // disjoint boxes: disjoint segments
+                        }
+                        let rel = segment_relation((e.a(), p), (e.b(), q), (o.a(), u), (o.b(), v));
+                        if matches!(
+                            rel,
+                            SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                        ) {
+                            crossed[k].store(true, AtomicOrdering::Relaxed);
+                            crossed[j as usize].store(true, AtomicOrdering::Relaxed);
+                        }
+                    }
+                }
             }
-            let e = &edges[id];
-            let mut hit = false;
-            for_each_cell_under(pts, grid, e, |c| {
-                if hit {
-                    return;
-                }
-                for &f in &items[start[c] as usize..start[c + 1] as usize] {
-                    let fu = f as usize;
-                    if fu == id {
-                        continue;
-                    }
-                    let o = edges[fu];
-                    let (p, q, u, v) = (pts[e.a()], pts[e.b()], pts[o.a()], pts[o.b()]);
-                    if p.x.max(q.x) < u.x.min(v.x)
-                        || u.x.max(v.x) < p.x.min(q.x)
-                        || p.y.max(q.y) < u.y.min(v.y)
-                        || u.y.max(v.y) < p.y.min(q.y)
-                    {
-                        continue; // disjoint boxes: disjoint segments
-                    }
-                    let rel = segment_relation(
-                        (e.a(), pts[e.a()]),
-                        (e.b(), pts[e.b()]),
-                        (o.a(), pts[o.a()]),
-                        (o.b(), pts[o.b()]),
-                    );
-                    if matches!(
-                        rel,
-                        SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                    ) {
-                        hit = true;
-                        return;
-                    }
-                }
-            });
-            hit
-        })
-        .collect();
-    (0..m).map(|e| alive[e] && !crossed[e]).collect()
+        });
+    let mut certain = vec![false; m];
+    for (k, &e) in ids.iter().enumerate() {
+        certain[e as usize] = !crossed[k].load(AtomicOrdering::Relaxed);
+    }
+    certain
 }
 
-/// Calls `f` with every grid cell under the bounding box of segment `e`.
+/// The grid cells under the bounding box of segment `e`: [x0, x1, y0, y1].
 #[inline]
-fn for_each_cell_under(pts: &[Point], grid: &RangeGrid, e: &Edge, mut f: impl FnMut(usize)) {
+fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
     let (p, q) = (pts[e.a()], pts[e.b()]);
-    let (x0, x1) = (grid.ix(p.x.min(q.x)), grid.ix(p.x.max(q.x)));
-    let (y0, y1) = (grid.iy(p.y.min(q.y)), grid.iy(p.y.max(q.y)));
-    for iy in y0..=y1 {
-        for ix in x0..=x1 {
+    [
+        grid.ix(p.x.min(q.x)) as u32,
+        grid.ix(p.x.max(q.x)) as u32,
+        grid.iy(p.y.min(q.y)) as u32,
+        grid.iy(p.y.max(q.y)) as u32,
+    ]
+}
+
+/// Calls `f` with every grid cell of the rectangle `r` ([`cell_rect`]).
+#[inline]
+fn for_each_cell_in(grid: &RangeGrid, r: &[u32; 4], mut f: impl FnMut(usize)) {
+    for iy in r[2] as usize..=r[3] as usize {
+        for ix in r[0] as usize..=r[1] as usize {
             f(iy * grid.nx + ix);
         }
     }

@@ -26,6 +26,7 @@
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
+use crate::exact::angle::fast_atan2;
 use crate::exact::kd_tree::{KdTree, Node};
 use crate::geometry::hull::hull_edges;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
@@ -41,7 +42,7 @@ pub const DIAMOND_ANGLE: f64 = PI / 4.6;
 
 const BINS: usize = 64;
 const BIN_W: f64 = 2.0 * PI / BINS as f64;
-/// Angular safety margin (radians), far above atan2's rounding.
+/// Angular safety margin (radians), far above the error of [`fast_atan2`] (1e-15).
 const ANG_EPS: f64 = 1e-9;
 /// Relative safety margin on lengths and on the inside test.
 const REL_EPS: f64 = 1e-9;
@@ -334,7 +335,7 @@ impl Search<'_> {
                 refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
             }
             for &q_idx in &keep {
-                if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, theta) {
+                if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t) {
                     out.push(Edge::new(p_idx as u32, q_idx));
                 }
             }
@@ -350,7 +351,7 @@ fn node_bins(p: Point, nd: &Node) -> u64 {
         return !0;
     }
     let (cx, cy) = (0.5 * (nd.x0 + nd.x1) - p.x, 0.5 * (nd.y0 + nd.y1) - p.y);
-    let c = cy.atan2(cx);
+    let c = fast_atan2(cy, cx);
     let r2 = 0.25 * ((nd.x1 - nd.x0).powi(2) + (nd.y1 - nd.y0).powi(2));
     let d2 = cx * cx + cy * cy;
     if d2 > 16.0 * r2 {
@@ -365,7 +366,7 @@ fn node_bins(p: Point, nd: &Node) -> u64 {
         (nd.x1, nd.y1),
         (nd.x0, nd.y1),
     ] {
-        let a = wrap((y - p.y).atan2(x - p.x) - c);
+        let a = wrap(fast_atan2(y - p.y, x - p.x) - c);
         lo = lo.min(a);
         hi = hi.max(a);
     }
@@ -403,7 +404,7 @@ fn add_witness(
     let (dx, dy) = (r.x - p.x, r.y - p.y);
     let len = (dx * dx + dy * dy).sqrt();
     let d = len * (1.0 + REL_EPS);
-    let phi = dy.atan2(dx);
+    let phi = fast_atan2(dy, dx);
     let u = phi / BIN_W;
     // Left: bins [lo, lo + BIN_W] with phi - theta + eps <= lo, lo + BIN_W <= phi - eps.
     let first = ceil_i((phi - theta + ANG_EPS) / BIN_W);
@@ -609,7 +610,7 @@ fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
         if dx == 0.0 && dy == 0.0 {
             continue;
         }
-        let mut a = dy.atan2(dx);
+        let mut a = fast_atan2(dy, dx);
         if a < 0.0 {
             a += 2.0 * PI;
         }
@@ -632,13 +633,12 @@ fn survives_explicit(
     p_idx: usize,
     q_idx: usize,
     tan_t: f64,
-    theta: f64,
 ) -> bool {
     let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
     // Apex offset of the triangle on the left of p->q, 1 % higher than the diamond's.
-    let h = 0.5 * theta.tan() * 1.01;
+    let h = 0.5 * tan_t * 1.01;
     let (ox, oy) = (-(q.y - p.y) * h, (q.x - p.x) * h);
     let lx = p.x.min(q.x).min(mx + ox).min(mx - ox);
     let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);

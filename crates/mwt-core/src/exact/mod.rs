@@ -11,6 +11,7 @@
 //!
 //! Decisions between alternatives use double-double sums ([`precise`]).
 
+pub mod angle;
 pub mod candidates;
 pub mod certificate;
 pub mod diamond;

@@ -62,20 +62,22 @@ impl RangeGrid {
 
     #[inline]
     pub fn ix(&self, x: f64) -> usize {
-        let v = ((x - self.x0) / self.cx).floor();
-        if v.is_nan() || v < 0.0 {
-            0
-        } else {
+        // Truncation is the floor for v >= 0 (no libm call); NaN and v < 0 give 0.
+        let v = (x - self.x0) / self.cx;
+        if v >= 0.0 {
             (v as usize).min(self.nx - 1)
+        } else {
+            0
         }
     }
     #[inline]
     pub fn iy(&self, y: f64) -> usize {
-        let v = ((y - self.y0) / self.cy).floor();
-        if v.is_nan() || v < 0.0 {
-            0
-        } else {
+        // Truncation is the floor for v >= 0 (no libm call); NaN and v < 0 give 0.
+        let v = (y - self.y0) / self.cy;
+        if v >= 0.0 {
             (v as usize).min(self.ny - 1)
+        } else {
+            0
         }
     }
     #[inline]

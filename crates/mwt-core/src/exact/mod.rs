@@ -112,7 +112,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
-    let grid = RangeGrid::new(spts, 2.0);
+    let grid = RangeGrid::new(spts, 1.0);
     let g = graph::CandidateGraph::new(n, cand);
     let tris = empty_triangles::EmptyTriangles::build(spts, &g, &grid);
     cert.empty_triangles = tris.len();

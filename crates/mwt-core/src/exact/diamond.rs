@@ -42,6 +42,9 @@ pub const DIAMOND_ANGLE: f64 = PI / 4.6;
 
 const BINS: usize = 64;
 const BIN_W: f64 = 2.0 * PI / BINS as f64;
+/// 1 / BIN_W: bin numbers by a product (its rounding, like that of the
+/// angles, is far inside `ANG_EPS`).
+const INV_BIN_W: f64 = BINS as f64 / (2.0 * PI);
 /// Angular safety margin (radians), far above the error of [`fast_atan2`] (1e-15).
 const ANG_EPS: f64 = 1e-9;
 /// Relative safety margin on lengths and on the inside test.
@@ -305,7 +308,7 @@ impl Search<'_> {
             if (q.x, q.y) <= (p.x, p.y) {
                 continue;
             }
-            let b = ((ang / BIN_W) as usize).min(BINS - 1);
+            let b = ((ang * INV_BIN_W) as usize).min(BINS - 1);
             let lo = b as f64 * BIN_W;
             let hi = lo + BIN_W;
             if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > sc.left[b].max(sc.right[b]) {
@@ -376,8 +379,8 @@ fn node_bins(p: Point, nd: &Node) -> u64 {
 /// The bins that the direction interval [lo, hi] meets (with a margin), as a mask.
 #[inline]
 fn bin_span(lo: f64, hi: f64) -> u64 {
-    let first = floor_i((lo - 1e-6) / BIN_W);
-    let last = floor_i((hi + 1e-6) / BIN_W);
+    let first = floor_i((lo - 1e-6) * INV_BIN_W);
+    let last = floor_i((hi + 1e-6) * INV_BIN_W);
     let count = last - first + 1;
     if count >= BINS as i64 {
         return !0;
@@ -405,10 +408,10 @@ fn add_witness(
     let len = (dx * dx + dy * dy).sqrt();
     let d = len * (1.0 + REL_EPS);
     let phi = fast_atan2(dy, dx);
-    let u = phi / BIN_W;
+    let u = phi * INV_BIN_W;
     // Left: bins [lo, lo + BIN_W] with phi - theta + eps <= lo, lo + BIN_W <= phi - eps.
-    let first = ceil_i((phi - theta + ANG_EPS) / BIN_W);
-    let last = floor_i((phi - ANG_EPS) / BIN_W) - 1;
+    let first = ceil_i((phi - theta + ANG_EPS) * INV_BIN_W);
+    let last = floor_i((phi - ANG_EPS) * INV_BIN_W) - 1;
     // beta_max = phi - b * BIN_W; its offset in whole bins, floor(u - b),
     // drops by one per bin.
     let j0 = floor_i(u - first as f64);
@@ -422,8 +425,8 @@ fn add_witness(
         }
     }
     // Right: bins with phi + eps <= lo, lo + BIN_W <= phi + theta - eps.
-    let first = ceil_i((phi + ANG_EPS) / BIN_W);
-    let last = floor_i((phi + theta - ANG_EPS) / BIN_W) - 1;
+    let first = ceil_i((phi + ANG_EPS) * INV_BIN_W);
+    let last = floor_i((phi + theta - ANG_EPS) * INV_BIN_W) - 1;
     // beta_max = (b + 1) * BIN_W - phi; floor((b + 1) - u) grows by one per bin.
     let j0 = floor_i((first + 1) as f64 - u);
     for b in first..=last {

@@ -69,13 +69,13 @@ pub fn lmt_skeleton(
             let outcome: Vec<(Option<(u32, u32)>, bool)> = block
                 .par_iter()
                 .with_min_len(256)
-                .map(|&e| {
+                .map_init(Vec::new, |left, &e| {
                     let e = e as usize;
                     let (t1, t2) = support[e];
                     if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
                         return (Some((t1, t2)), false);
                     }
-                    (find_support(pts, g, tris, &alive, e), true)
+                    (find_support(pts, g, tris, &alive, e, left), true)
                 })
                 .collect();
             for (&e, (out, checked)) in block.iter().zip(&outcome) {
@@ -117,26 +117,28 @@ pub fn lmt_skeleton(
 }
 
 /// A pair of alive triangles (left, right) of edge `e` w.r.t. which it is
-/// locally minimal.
+/// locally minimal. `left` is scratch space (the alive left triangles).
 fn find_support(
     pts: &[Point],
     g: &CandidateGraph,
     tris: &EmptyTriangles,
     alive: &[bool],
     e: usize,
+    left: &mut Vec<(u32, Point)>,
 ) -> Option<(u32, u32)> {
     let Edge(a, b) = g.edges[e];
     let (pa, pb) = (pts[a as usize], pts[b as usize]);
     let d_ab = pa.dist2(pb);
     let ok = |t: u32| tris.sides(t as usize).iter().all(|&s| alive[s as usize]);
     // Alive left triangles with their apexes.
-    let left: Vec<(u32, Point)> = tris
-        .on_side(e, 0)
-        .iter()
-        .copied()
-        .filter(|&t| ok(t))
-        .map(|t| (t, pts[tris.apex(g, t as usize, e as u32) as usize]))
-        .collect();
+    left.clear();
+    left.extend(
+        tris.on_side(e, 0)
+            .iter()
+            .copied()
+            .filter(|&t| ok(t))
+            .map(|t| (t, pts[tris.apex(g, t as usize, e as u32) as usize])),
+    );
     if left.is_empty() {
         return None;
     }
@@ -145,7 +147,7 @@ fn find_support(
             continue;
         }
         let s = pts[tris.apex(g, t2 as usize, e as u32) as usize];
-        for &(t1, r) in &left {
+        for &(t1, r) in left.iter() {
             if locally_minimal(pa, pb, r, s, d_ab) {
                 return Some((t1, t2));
             }

@@ -676,11 +676,11 @@ fn survives_in_box(
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let mut left_full = false;
     let mut right_full = false;
-    let mut through = false;
-    g.for_each_in_box(bx.0, bx.1, bx.2, bx.3, |i| {
+    // Stops at a point on the segment or once both sides hold a point.
+    let killed = g.any_in_box(bx.0, bx.1, bx.2, bx.3, |i| {
         let i = i as usize;
-        if through || (left_full && right_full) || i == p_idx || i == q_idx {
-            return;
+        if i == p_idx || i == q_idx {
+            return false;
         }
         let r = pts[i];
         // Float filter first: only near-collinear points need the exact test.
@@ -688,16 +688,16 @@ fn survives_in_box(
         let scale =
             (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
         if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
-            through = true;
-            return;
+            return true;
         }
         if !left_full && clearly_in_left_triangle(p, q, r, tan_t) {
             left_full = true;
         } else if !right_full && clearly_in_left_triangle(q, p, r, tan_t) {
             right_full = true;
         }
+        left_full && right_full
     });
-    !(through || (left_full && right_full))
+    !killed
 }
 
 #[derive(PartialEq, Eq)]

@@ -145,25 +145,20 @@ impl EmptyTriangles {
 /// are excluded, so only strict interiority matters. Exact.
 fn is_empty(pts: &[Point], grid: &RangeGrid, tri: [usize; 3]) -> bool {
     let [a, b, c] = tri.map(|i| pts[i]);
-    let mut empty = true;
-    grid.for_each_in_box(
+    !grid.any_in_box(
         a.x.min(b.x).min(c.x),
         a.y.min(b.y).min(c.y),
         a.x.max(b.x).max(c.x),
         a.y.max(b.y).max(c.y),
         |k| {
             let k = k as usize;
-            if !empty || k == tri[0] || k == tri[1] || k == tri[2] {
-                return;
+            if k == tri[0] || k == tri[1] || k == tri[2] {
+                return false;
             }
             let p = pts[k];
-            if orient(a, b, p) == Ordering::Greater
+            orient(a, b, p) == Ordering::Greater
                 && orient(b, c, p) == Ordering::Greater
                 && orient(c, a, p) == Ordering::Greater
-            {
-                empty = false;
-            }
         },
-    );
-    empty
+    )
 }

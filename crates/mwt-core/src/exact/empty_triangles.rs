@@ -36,14 +36,24 @@ impl EmptyTriangles {
                 let e = g.edges[e_ab];
                 let (a, b) = (e.a(), e.b());
                 let e_ab = e_ab as u32;
-                for &(c, e_ac) in g.neighbours(a) {
-                    let c = c as usize;
-                    if c <= b {
+                // Common neighbours c > b of a and b: a merge of the two
+                // rows (both sorted by neighbour).
+                let (ra, rb) = (g.neighbours(a), g.neighbours(b));
+                let mut ia = ra.partition_point(|&(c, _)| c as usize <= b);
+                let mut ib = rb.partition_point(|&(c, _)| c as usize <= b);
+                while ia < ra.len() && ib < rb.len() {
+                    let ((ca, e_ac), (cb, e_bc)) = (ra[ia], rb[ib]);
+                    if ca != cb {
+                        if ca < cb {
+                            ia += 1;
+                        } else {
+                            ib += 1;
+                        }
                         continue;
                     }
-                    let Some(e_bc) = g.edge_id(b, c) else {
-                        continue;
-                    };
+                    ia += 1;
+                    ib += 1;
+                    let c = ca as usize;
                     let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
                         Ordering::Equal => continue,
                         Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),

@@ -75,12 +75,14 @@ fn main() {
         })
         .unwrap_or(0);
     println!(
-        "{{\"n\": {}, \"seconds\": {total}, \"candidates_s\": {}, \"triangles_s\": {}, \"skeleton_s\": {}, \"faces_s\": {}, \"candidate_edges\": {}, \"empty_triangles\": {}, \"alive_edges\": {}, \"skeleton_edges\": {}, \"optimal\": {}, \"weight\": {:?}, \"hash\": \"{:016x}\", \"peak_kib\": {peak_kib}}}",
+        "{{\"n\": {}, \"seconds\": {total}, \"candidates_s\": {}, \"triangles_s\": {}, \"skeleton_s\": {}, \"faces_s\": {}, \"other_s\": {}, \"candidate_edges\": {}, \"empty_triangles\": {}, \"alive_edges\": {}, \"skeleton_edges\": {}, \"optimal\": {}, \"weight\": {:?}, \"hash\": \"{:016x}\", \"peak_kib\": {peak_kib}}}",
         ps.len(),
         c.seconds[0],
         c.seconds[1],
         c.seconds[2],
         c.seconds[3],
+        // The rest: the final sort, the certificate check and the weight.
+        total - c.seconds.iter().sum::<f64>(),
         c.candidate_edges,
         c.empty_triangles,
         c.alive_edges,

@@ -34,28 +34,32 @@ pub struct Certificate {
     pub seconds: [f64; 4],
 }
 
+/// Why [`check_triangulation`] failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckError {
+    /// The number of edges (not 3n - 3 - h).
+    Count(usize),
+    /// Edge `k` of the list crosses or touches another one.
+    Crossing(usize),
+}
+
 /// Independent sanity checks of a returned triangulation: the edge count of
 /// every triangulation (3n - 3 - h) and no two edges crossing or touching.
-/// Quadratic-free: uses the crossing test of the skeleton module.
+/// Quadratic-free: uses the crossing test of the skeleton module. The
+/// answer does not depend on the numbering of the points.
 pub fn check_triangulation(
     pts: &[Point],
     edges: &[Edge],
     expected: usize,
     grid: &crate::index::range_grid::RangeGrid,
-) -> Result<(), String> {
+) -> Result<(), CheckError> {
     if edges.len() != expected {
-        return Err(format!(
-            "exact solver produced {} edges, a triangulation has {expected}",
-            edges.len()
-        ));
+        return Err(CheckError::Count(edges.len()));
     }
     let alive = vec![true; edges.len()];
     let free = super::lmt_skeleton::uncrossed(pts, edges, &alive, grid);
-    if let Some(k) = free.iter().position(|&f| !f) {
-        return Err(format!(
-            "exact solver produced crossing edges, e.g. ({}, {})",
-            edges[k].0, edges[k].1
-        ));
+    match free.iter().position(|&f| !f) {
+        Some(k) => Err(CheckError::Crossing(k)),
+        None => Ok(()),
     }
-    Ok(())
 }

@@ -144,7 +144,11 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     optional.par_sort_unstable();
     cert.alive_edges = certain.len() + optional.len();
     cert.skeleton_edges = certain.len();
-    drop((tris, g, grid, tree, rank));
+    drop((tris, g, grid));
+    // The certificate check below runs in the tree order too (locality).
+    let KdTree {
+        pts: spts, order, ..
+    } = tree;
     let t3 = Instant::now();
 
     let faces =
@@ -191,8 +195,16 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let t4 = Instant::now();
     edges.sort_unstable();
     let expected = 3 * n - 3 - hull.len();
-    let grid = RangeGrid::new(pts, 2.0);
-    certificate::check_triangulation(pts, &edges, expected, &grid).map_err(MwtError::Invalid)?;
+    // A set property, checked in the tree's spatial order (no two edges
+    // crossing is independent of the numbering); messages name input indices.
+    let tedges: Vec<Edge> = edges
+        .par_iter()
+        .map(|e| Edge::new(rank[e.a()], rank[e.b()]))
+        .collect();
+    let grid = RangeGrid::new(&spts, 1.0);
+    certificate::check_triangulation(&spts, &tedges, expected, &grid)
+        .map_err(|k| certificate_error(k, &tedges, &order, expected))?;
+    drop((tedges, grid, spts, order, rank));
     let weight = total_weight(pts, &edges, w);
     let lb = lower.to_f64().min(weight);
     cert.optimal = optimal;
@@ -210,6 +222,26 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         weight,
         certificate: cert,
         skeleton: certain,
+    })
+}
+
+/// The message of a failed certificate check ([`certificate::CheckError`]),
+/// with input indices (`order` maps tree indices back).
+fn certificate_error(
+    err: certificate::CheckError,
+    tedges: &[Edge],
+    order: &[u32],
+    expected: usize,
+) -> MwtError {
+    MwtError::Invalid(match err {
+        certificate::CheckError::Count(got) => {
+            format!("exact solver produced {got} edges, a triangulation has {expected}")
+        }
+        certificate::CheckError::Crossing(k) => format!(
+            "exact solver produced crossing edges, e.g. ({}, {})",
+            order[tedges[k].a()],
+            order[tedges[k].b()]
+        ),
     })
 }
 

@@ -210,13 +210,15 @@ pub fn skeleton_faces(
             .ok_or("hull edge missing from the skeleton")?;
         uf.find(h)
     };
-    let mut face_of_root: std::collections::HashMap<usize, usize> = Default::default();
+    // Face number per union-find root, in the order the roots are first met.
+    let mut face_of_root = vec![u32::MAX; nh + n];
     let mut faces: Vec<Face> = Vec::new();
     let mut get = |root: usize, faces: &mut Vec<Face>| -> usize {
-        *face_of_root.entry(root).or_insert_with(|| {
+        if face_of_root[root] == u32::MAX {
+            face_of_root[root] = faces.len() as u32;
             faces.push(Face::default());
-            faces.len() - 1
-        })
+        }
+        face_of_root[root] as usize
     };
     for c in &cycles {
         let root = uf.find(c[0]);

@@ -84,3 +84,4 @@ mod tests {
         assert!(worst <= 4e-16 * PI * 2.0, "worst error {worst:e}");
     }
 }
+

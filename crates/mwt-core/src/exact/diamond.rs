@@ -347,33 +347,32 @@ impl Search<'_> {
 }
 
 /// The bins that the directions from p into the box of `nd` meet (with a
-/// margin), as a mask; all bins if p is in the closed box.
+/// margin), as a mask; all bins if p is in the closed box. Seen from a point
+/// outside, a box spans the directions between two of its corners, the
+/// clockwise-most and the counter-clockwise-most, known from the side of
+/// the box that p is on (9 regions), so two angles suffice.
 #[inline]
 fn node_bins(p: Point, nd: &Node) -> u64 {
-    if p.x >= nd.x0 && p.x <= nd.x1 && p.y >= nd.y0 && p.y <= nd.y1 {
-        return !0;
+    let (left, right) = (p.x < nd.x0, p.x > nd.x1);
+    let (below, above) = (p.y < nd.y0, p.y > nd.y1);
+    let (cw, ccw) = match (left, right, below, above) {
+        (false, false, false, false) => return !0,
+        (true, _, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y1)),
+        (false, false, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y0)),
+        (_, true, true, _) => ((nd.x1, nd.y1), (nd.x0, nd.y0)),
+        (_, true, false, false) => ((nd.x1, nd.y1), (nd.x1, nd.y0)),
+        (_, true, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y0)),
+        (false, false, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y1)),
+        (true, _, _, true) => ((nd.x0, nd.y0), (nd.x1, nd.y1)),
+        (true, _, false, false) => ((nd.x0, nd.y0), (nd.x0, nd.y1)),
+    };
+    let lo = fast_atan2(cw.1 - p.y, cw.0 - p.x);
+    let hi = fast_atan2(ccw.1 - p.y, ccw.0 - p.x);
+    let mut width = hi - lo;
+    if width < 0.0 {
+        width += 2.0 * PI;
     }
-    let (cx, cy) = (0.5 * (nd.x0 + nd.x1) - p.x, 0.5 * (nd.y0 + nd.y1) - p.y);
-    let c = fast_atan2(cy, cx);
-    let r2 = 0.25 * ((nd.x1 - nd.x0).powi(2) + (nd.y1 - nd.y0).powi(2));
-    let d2 = cx * cx + cy * cy;
-    if d2 > 16.0 * r2 {
-        // Far box: its directions are within asin(r / d) <= (pi / 2) r / d of the centre's.
-        let half = 0.5 * PI * (r2 / d2).sqrt() * (1.0 + 1e-9);
-        return bin_span(c - half, c + half);
-    }
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for (x, y) in [
-        (nd.x0, nd.y0),
-        (nd.x1, nd.y0),
-        (nd.x1, nd.y1),
-        (nd.x0, nd.y1),
-    ] {
-        let a = wrap(fast_atan2(y - p.y, x - p.x) - c);
-        lo = lo.min(a);
-        hi = hi.max(a);
-    }
-    bin_span(c + lo, c + hi)
+    bin_span(lo, lo + width)
 }
 
 /// The bins that the direction interval [lo, hi] meets (with a margin), as a mask.

@@ -13,6 +13,7 @@
 use crate::geometry::points::{Edge, Point};
 use crate::geometry::predicates::{cmp_angle, orient};
 use crate::triangulation::incidence::Incidence;
+use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// One face of the skeleton (never the unbounded one).
@@ -132,12 +133,24 @@ pub fn skeleton_faces(
             out[slot] = 2 * id + usize::from(certain[id].a() != v); // the half-edge leaving v
         }
     }
-    // Position of each half-edge in its tail's ccw list.
+    // Each vertex's half-edges in ccw order (the rows sorted in parallel),
+    // and the position of each half-edge in its tail's list.
+    {
+        let mut rows: Vec<(usize, &mut [usize])> = Vec::with_capacity(n);
+        let mut rest = &mut out[..];
+        for v in 0..n {
+            let (r, tail_rows) = rest.split_at_mut(out_start[v + 1] - out_start[v]);
+            rows.push((v, r));
+            rest = tail_rows;
+        }
+        rows.par_iter_mut().with_min_len(1024).for_each(|(v, row)| {
+            let v = *v;
+            row.sort_by(|&h1, &h2| cmp_angle(pts[v], pts[head(h1)], pts[head(h2)]));
+        });
+    }
     let mut pos = vec![0usize; 2 * certain.len()];
     for v in 0..n {
-        let row = &mut out[out_start[v]..out_start[v + 1]];
-        row.sort_by(|&h1, &h2| cmp_angle(pts[v], pts[head(h1)], pts[head(h2)]));
-        for (k, &h) in row.iter().enumerate() {
+        for (k, &h) in out[out_start[v]..out_start[v + 1]].iter().enumerate() {
             pos[h] = k;
         }
     }
@@ -193,13 +206,18 @@ pub fn skeleton_faces(
         }
         r[0]
     };
+    // The corners of the possible edges (in parallel), then their unions.
+    let corners: Vec<(usize, usize)> = optional
+        .par_iter()
+        .with_min_len(1024)
+        .map(|e| (corner(e.a(), e.b()), corner(e.b(), e.a())))
+        .collect();
     let mut opt_node = Vec::with_capacity(optional.len());
-    for e in optional {
-        let cu = corner(e.a(), e.b());
-        let cv = corner(e.b(), e.a());
+    for &(cu, cv) in &corners {
         uf.union(cu, cv);
         opt_node.push(cu);
     }
+    drop(corners);
     // The unbounded face: the cycle of hull[1] -> hull[0].
     let outer_root = {
         let (a, b) = (hull[1], hull[0]);

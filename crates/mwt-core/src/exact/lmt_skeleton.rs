@@ -23,7 +23,7 @@ use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Ordering;
-use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering as AtomicOrdering};
 
 /// State of the candidate edges after the elimination loop.
 #[derive(Debug, Clone)]
@@ -47,9 +47,11 @@ pub fn lmt_skeleton(
 ) -> Skeleton {
     let m = g.edges.len();
     let mut alive = vec![true; m];
-    let mut queued = vec![false; m];
-    // Cached supporting pair (left triangle, right triangle) per edge.
-    let mut support: Vec<(u32, u32)> = vec![(u32::MAX, u32::MAX); m];
+    // Queued for the next round (a set: flags raised in parallel).
+    let queued: Vec<AtomicBool> = (0..m).map(|_| AtomicBool::new(false)).collect();
+    // Cached supporting pair (left triangle, right triangle) per edge, as
+    // left << 32 | right; each edge's entry is written by its own check only.
+    let support: Vec<AtomicU64> = (0..m).map(|_| AtomicU64::new(u64::MAX)).collect();
     let tri_alive = |alive: &[bool], t: u32| -> bool {
         tris.sides(t as usize).iter().all(|&s| alive[s as usize])
     };
@@ -62,50 +64,68 @@ pub fn lmt_skeleton(
     // fixed point as the one-at-a-time worklist, whatever the thread count.
     let mut round: Vec<u32> = (0..m as u32).filter(|&e| !fixed[e as usize]).collect();
     while !round.is_empty() {
-        // Blocks bound the memory of the outcomes; the alive set changes
-        // only after the whole round.
-        let mut dead = Vec::new();
-        for block in round.chunks(1 << 16) {
-            let outcome: Vec<(Option<(u32, u32)>, bool)> = block
-                .par_iter()
-                .with_min_len(256)
-                .map_init(Vec::new, |left, &e| {
-                    let e = e as usize;
-                    let (t1, t2) = support[e];
-                    if t1 != u32::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
-                        return (Some((t1, t2)), false);
-                    }
-                    (find_support(pts, g, tris, &alive, e, left), true)
-                })
-                .collect();
-            for (&e, (out, checked)) in block.iter().zip(&outcome) {
+        // The alive set changes only after the whole round.
+        // Per edge of the round: 0 = cached support still alive, 1 = new
+        // support found, 2 = none (eliminated).
+        let outcome: Vec<u8> = round
+            .par_iter()
+            .with_min_len(256)
+            .map_init(Vec::new, |left, &e| {
                 let e = e as usize;
-                queued[e] = false;
-                checks += usize::from(*checked);
-                match out {
-                    Some(pair) => support[e] = *pair,
-                    None => dead.push(e),
+                queued[e].store(false, AtomicOrdering::Relaxed);
+                let sp = support[e].load(AtomicOrdering::Relaxed);
+                let (t1, t2) = ((sp >> 32) as u32, sp as u32);
+                if sp != u64::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
+                    return 0;
                 }
-            }
-        }
+                match find_support(pts, g, tris, &alive, e, left) {
+                    Some((t1, t2)) => {
+                        let v = u64::from(t1) << 32 | u64::from(t2);
+                        support[e].store(v, AtomicOrdering::Relaxed);
+                        1
+                    }
+                    None => 2,
+                }
+            })
+            .collect();
+        let done = outcome.par_iter().filter(|&&o| o != 0).count();
+        let dead: Vec<u32> = round
+            .par_iter()
+            .zip(&outcome)
+            .filter_map(|(&e, &o)| (o == 2).then_some(e))
+            .collect();
+        drop(outcome);
+        checks += done;
         for &e in &dead {
-            alive[e] = false;
+            alive[e as usize] = false;
         }
-        let mut next = Vec::new();
-        for &e in &dead {
-            for side in 0..2 {
-                for &t in tris.on_side(e, side) {
-                    for s in tris.sides(t as usize) {
-                        let s = s as usize;
-                        if alive[s] && !queued[s] && !fixed[s] {
-                            queued[s] = true;
-                            next.push(s as u32);
+        // The other sides of the dead edges' triangles, each queued once.
+        let alive = &alive;
+        let mut next: Vec<u32> = dead
+            .par_iter()
+            .with_min_len(256)
+            .fold(Vec::new, |mut acc, &e| {
+                for side in 0..2 {
+                    for &t in tris.on_side(e as usize, side) {
+                        for s in tris.sides(t as usize) {
+                            let su = s as usize;
+                            if alive[su]
+                                && !fixed[su]
+                                && !queued[su].load(AtomicOrdering::Relaxed)
+                                && !queued[su].swap(true, AtomicOrdering::Relaxed)
+                            {
+                                acc.push(s);
+                            }
                         }
                     }
                 }
-            }
-        }
-        next.sort_unstable();
+                acc
+            })
+            .reduce(Vec::new, |mut a, b| {
+                a.extend(b);
+                a
+            });
+        next.par_sort_unstable();
         round = next;
     }
     let certain = uncrossed(pts, &g.edges, &alive, grid);

@@ -193,7 +193,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         }
     }
     let t4 = Instant::now();
-    edges.sort_unstable();
+    edges.par_sort_unstable();
     let expected = 3 * n - 3 - hull.len();
     // A set property, checked in the tree's spatial order (no two edges
     // crossing is independent of the numbering); messages name input indices.

@@ -112,6 +112,7 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
         theta,
         tan_t: theta.tan(),
         factor: witness_factors(theta),
+        kill: KillTable::new(theta),
         bbox,
         first_refine: 8.0 * spacing,
         check_step: 0.25 * spacing,
@@ -169,6 +170,7 @@ struct Search<'a> {
     theta: f64,
     tan_t: f64,
     factor: Vec<f64>,
+    kill: KillTable,
     bbox: BBox,
     first_refine: f64,
     /// Radius step between two checks of the bins.
@@ -250,7 +252,7 @@ impl Search<'_> {
                                     .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
                                     .map(|s| (s.1, s.2)),
                             );
-                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, theta, 4)
+                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4)
                         });
                     if ok {
                         settled |= 1 << b;
@@ -335,7 +337,7 @@ impl Search<'_> {
                     .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
                     .map(|s| (s.1, s.2))
                     .collect();
-                refine(lo, lo + BIN_W, qs.clone(), &wit, theta, &mut keep);
+                refine(lo, lo + BIN_W, qs.clone(), &wit, &self.kill, &mut keep);
             }
             for &q_idx in &keep {
                 if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t) {
@@ -451,40 +453,74 @@ fn interval_done(
     w: f64,
     searched: f64,
     wit: &[(f64, f64)],
-    theta: f64,
+    kt: &KillTable,
     depth: u32,
 ) -> bool {
     if sector_reach(g, p, lo, lo + w) < searched {
         return true;
     }
-    let (lt, rt) = interval_thresholds(lo, lo + w, wit, theta);
+    let (lt, rt) = interval_thresholds(lo, lo + w, wit, kt);
     if lt.max(rt) < searched {
         return true;
     }
     depth > 0
-        && interval_done(g, p, lo, 0.5 * w, searched, wit, theta, depth - 1)
-        && interval_done(g, p, lo + 0.5 * w, 0.5 * w, searched, wit, theta, depth - 1)
+        && interval_done(g, p, lo, 0.5 * w, searched, wit, kt, depth - 1)
+        && interval_done(g, p, lo + 0.5 * w, 0.5 * w, searched, wit, kt, depth - 1)
 }
 
 /// Left and right kill distances of the direction interval [lo, hi]: beyond
 /// them every pq with direction in the interval has a witness strictly inside
-/// its left (right) triangle. Same bound as [`add_witness`], exact for the interval.
-fn interval_thresholds(lo: f64, hi: f64, wit: &[(f64, f64)], theta: f64) -> (f64, f64) {
+/// its left (right) triangle. Same bound as [`add_witness`], for the
+/// interval, with the factor from [`KillTable`] (an upper bound: conservative).
+fn interval_thresholds(lo: f64, hi: f64, wit: &[(f64, f64)], kt: &KillTable) -> (f64, f64) {
     let w = hi - lo;
-    let sin_t = theta.sin();
+    let theta = kt.theta;
     let (mut lt, mut rt) = (f64::INFINITY, f64::INFINITY);
     for &(phi, d) in wit {
         let d = d * (1.0 + REL_EPS);
         let dl = wrap(phi - lo); // beta_max on the left
         if dl >= w + ANG_EPS && dl <= theta - ANG_EPS {
-            lt = lt.min(d * (dl + ANG_EPS + theta).min(PI / 2.0).sin() / sin_t * (1.0 + REL_EPS));
+            lt = lt.min(d * kt.factor(dl));
         }
         let dr = wrap(hi - phi); // beta_max on the right
         if dr >= w + ANG_EPS && dr <= theta - ANG_EPS {
-            rt = rt.min(d * (dr + ANG_EPS + theta).min(PI / 2.0).sin() / sin_t * (1.0 + REL_EPS));
+            rt = rt.min(d * kt.factor(dr));
         }
     }
     (lt, rt)
+}
+
+/// sin(min(beta + ANG_EPS + theta, pi/2)) / sin(theta) (1 + REL_EPS), the
+/// kill factor of a witness at angle beta in [0, theta], tabulated: entry k
+/// is the value at (k + 1) theta / STEPS, an upper bound for beta below it
+/// (sin is increasing up to pi/2), so no sine per witness.
+struct KillTable {
+    theta: f64,
+    inv_step: f64,
+    f: Vec<f64>,
+}
+
+impl KillTable {
+    const STEPS: usize = 1024;
+    fn new(theta: f64) -> Self {
+        let step = theta / Self::STEPS as f64;
+        let f = (0..=Self::STEPS + 1)
+            .map(|k| {
+                let a = ((k + 1) as f64 * step + ANG_EPS + theta).min(PI / 2.0);
+                a.sin() / theta.sin() * (1.0 + REL_EPS) * (1.0 + REL_EPS)
+            })
+            .collect();
+        KillTable {
+            theta,
+            inv_step: 1.0 / step,
+            f,
+        }
+    }
+    #[inline]
+    fn factor(&self, beta: f64) -> f64 {
+        let k = ((beta * self.inv_step) as usize).min(self.f.len() - 1);
+        self.f[k]
+    }
 }
 
 /// Bins with at most this many undecided pairs go straight to the explicit test.
@@ -520,11 +556,11 @@ fn refine(
     hi: f64,
     qs: Vec<(u32, f64, f64)>,
     wit: &[(f64, f64)],
-    theta: f64,
+    kt: &KillTable,
     keep: &mut Vec<u32>,
 ) {
     let w = hi - lo;
-    let (lt, rt) = interval_thresholds(lo, hi, wit, theta);
+    let (lt, rt) = interval_thresholds(lo, hi, wit, kt);
     let dead = lt.max(rt);
     let rest: Vec<(u32, f64, f64)> = qs
         .into_iter()
@@ -544,14 +580,14 @@ fn refine(
     let near = |x: f64, y: f64| -> Vec<(f64, f64)> {
         wit.iter()
             .copied()
-            .filter(|&(phi, _)| wrap(phi - x).abs() <= (y - x) + theta + 1e-6)
+            .filter(|&(phi, _)| wrap(phi - x).abs() <= (y - x) + kt.theta + 1e-6)
             .collect()
     };
     if !a.is_empty() {
-        refine(lo, mid, a, &near(lo, mid), theta, keep);
+        refine(lo, mid, a, &near(lo, mid), kt, keep);
     }
     if !b.is_empty() {
-        refine(mid, hi, b, &near(mid, hi), theta, keep);
+        refine(mid, hi, b, &near(mid, hi), kt, keep);
     }
 }
 

@@ -4,8 +4,9 @@
 //! from its two smallest vertex indices; emptiness is tested exactly
 //! (orientation predicates) on the points of the grid cells under its box.
 
+use super::diamond::box_meets_triangle;
 use super::graph::CandidateGraph;
-use crate::geometry::points::Point;
+use super::kd_tree::KdTree;
 use crate::geometry::predicates::orient;
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
@@ -26,7 +27,8 @@ pub struct EmptyTriangles {
 impl EmptyTriangles {
     /// The triangles are listed in the order of their smallest-index edge
     /// (the same order whatever the number of threads).
-    pub fn build(pts: &[Point], g: &CandidateGraph, grid: &RangeGrid) -> Self {
+    pub fn build(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Self {
+        let pts = &tree.pts[..];
         const CHUNK: usize = 1024;
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
@@ -59,7 +61,7 @@ impl EmptyTriangles {
                         Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
                         Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
                     };
-                    if is_empty(pts, grid, tri) {
+                    if is_empty(tree, grid, tri) {
                         // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
                         out.push([
                             slot(sd[0], tri[0]),
@@ -152,23 +154,30 @@ impl EmptyTriangles {
 
 /// Does the ccw triangle `tri` contain no input point in its interior? Its
 /// sides are candidate edges, which pass through no point, and its vertices
-/// are excluded, so only strict interiority matters. Exact.
-fn is_empty(pts: &[Point], grid: &RangeGrid, tri: [usize; 3]) -> bool {
+/// are excluded, so only strict interiority matters. Exact. The points are
+/// those of the grid cells under its box, or, where those cells hold many
+/// points (clusters), of the tree nodes that meet the triangle.
+fn is_empty(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
+    let pts = &tree.pts;
     let [a, b, c] = tri.map(|i| pts[i]);
-    !grid.any_in_box(
-        a.x.min(b.x).min(c.x),
-        a.y.min(b.y).min(c.y),
-        a.x.max(b.x).max(c.x),
-        a.y.max(b.y).max(c.y),
-        |k| {
-            let k = k as usize;
-            if k == tri[0] || k == tri[1] || k == tri[2] {
-                return false;
-            }
-            let p = pts[k];
-            orient(a, b, p) == Ordering::Greater
-                && orient(b, c, p) == Ordering::Greater
-                && orient(c, a, p) == Ordering::Greater
-        },
-    )
+    let inside = |k: usize| {
+        if k == tri[0] || k == tri[1] || k == tri[2] {
+            return false;
+        }
+        let p = pts[k];
+        orient(a, b, p) == Ordering::Greater
+            && orient(b, c, p) == Ordering::Greater
+            && orient(c, a, p) == Ordering::Greater
+    };
+    let (lx, ly) = (a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y));
+    let (hx, hy) = (a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y));
+    if grid.count_in_box(lx, ly, hx, hy) > TREE_FROM {
+        let eps = 1e-9 * ((hx - lx) + (hy - ly));
+        let t = [a, b, c];
+        return !tree.any_in_nodes(|nd| box_meets_triangle(nd, &t, eps), inside);
+    }
+    !grid.any_in_box(lx, ly, hx, hy, |k| inside(k as usize))
 }
+
+/// Triangles whose box holds more grid points than this are scanned over the tree.
+const TREE_FROM: usize = 48;

@@ -114,7 +114,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let t1 = Instant::now();
     let grid = RangeGrid::new(spts, 1.0);
     let g = graph::CandidateGraph::new(n, cand);
-    let tris = empty_triangles::EmptyTriangles::build(spts, &g, &grid);
+    let tris = empty_triangles::EmptyTriangles::build(&tree, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
 

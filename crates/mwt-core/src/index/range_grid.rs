@@ -133,4 +133,17 @@ impl RangeGrid {
         }
         false
     }
+
+    /// The number of points that [`RangeGrid::for_each_in_box`] would visit
+    /// (O(rows): the cells of a row are contiguous).
+    #[inline]
+    pub fn count_in_box(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> usize {
+        let mx = (hx - lx).abs() * 1e-9 + self.cx * 1e-9;
+        let my = (hy - ly).abs() * 1e-9 + self.cy * 1e-9;
+        let (ax, bx) = (self.ix(lx - mx), self.ix(hx + mx));
+        let (ay, by) = (self.iy(ly - my), self.iy(hy + my));
+        (ay..=by)
+            .map(|iy| (self.start[iy * self.nx + bx + 1] - self.start[iy * self.nx + ax]) as usize)
+            .sum()
+    }
 }

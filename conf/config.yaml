@@ -26,6 +26,7 @@ runner:
   fsync: false
   dry_run: false
   stale: error         # stored runs of another solver version: error | rerun | keep
+  instance_cache: null # per-instance precomputations a solver keeps per process (null: its default)
 
 hydra:
   # Deterministic folders (no timestamps): rerunning a study resumes it.

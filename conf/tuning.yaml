@@ -48,6 +48,7 @@ n_trials: 100          # of the whole study: a rerun (or another machine) runs o
 n_workers: 1           # local worker processes
 worker: 0              # launch index when several launches join one study (seed offset)
 progress: true
+instance_cache: null   # precomputations the solver keeps per worker; null: one per training instance
 mode: tune             # tune | validate
 validate: false
 

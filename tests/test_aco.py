@@ -172,6 +172,31 @@ def test_instance_cache_is_reused() -> None:
     assert inst.n == 33 and inst.n_candidates > 0 and inst.nbytes > 0
 
 
+def test_the_precomputation_cache_size_is_a_public_setting() -> None:
+    from mwt.solvers import get_solver
+    from mwt.solvers.aco import CACHE, DEFAULT_CACHE_SIZE
+    from mwt.solvers.cache import PrecomputeCache
+
+    assert get_solver("aco").cache is CACHE and CACHE.size == DEFAULT_CACHE_SIZE == 8
+    lru: PrecomputeCache[int] = PrecomputeCache(3, "test")
+    for k in "abcd":
+        lru.get(k, lambda k=k: ord(k))
+    assert len(lru) == 3 and lru.get("a", lambda: -1) == -1  # "a" was evicted (least recent)
+    lru.get("c", lambda: -2)  # kept: "c" becomes the most recent
+    with lru.resized(1):
+        assert lru.size == 1 and len(lru) == 1 and lru.get("c", lambda: -3) == ord("c")
+    assert lru.size == 3
+    for bad in (0, -1, 2.5, True, "4"):
+        with pytest.raises(ValueError, match="give a whole number of entries >= 1"):
+            lru.size = bad  # type: ignore[assignment]
+    # the ACO's cache resized: the same precomputation objects while they fit
+    pts = uniform(21, 3)
+    with CACHE.resized(1):
+        first = aco_instance(pts)
+        assert aco_instance(pts) is first and len(CACHE) == 1
+    assert CACHE.size == DEFAULT_CACHE_SIZE
+
+
 @pytest.mark.parametrize(
     ("params", "field"),
     [

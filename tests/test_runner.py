@@ -279,14 +279,16 @@ def test_per_instance_precomputation_is_reused_across_runs(tmp_path, monkeypatch
     import mwt.solvers.aco as aco_mod
 
     built = []
+    sizes = []
     real = aco_mod._core.AcoInstance
 
     def counting(pts, *args):
         built.append(pts.shape[0])
+        sizes.append(aco_mod.CACHE.size)
         return real(pts, *args)
 
     monkeypatch.setattr(aco_mod._core, "AcoInstance", counting)
-    monkeypatch.setattr(aco_mod, "_CACHE", type(aco_mod._CACHE)())
+    monkeypatch.setattr(aco_mod.CACHE, "_entries", type(aco_mod.CACHE._entries)())
     study = [
         "solver=aco",
         "solver.cycles=2",
@@ -299,7 +301,26 @@ def test_per_instance_precomputation_is_reused_across_runs(tmp_path, monkeypatch
     ]
     s = run_study(compose_study(tmp_path, study))
     assert (s.done, s.failed) == (40, 0)
-    assert len(built) == 10
+    assert len(built) == 10 and set(sizes) == {aco_mod.DEFAULT_CACHE_SIZE}
+
+    # runner.instance_cache: applied for the study's duration, and it changes no output bit
+    aco_mod.CACHE.clear()
+    built.clear()
+    sizes.clear()
+    small = run_study(compose_study(tmp_path / "small", [*study, "runner.instance_cache=1"]))
+    assert (small.done, small.failed) == (40, 0)
+    assert len(built) == 10 and set(sizes) == {1}
+    assert aco_mod.CACHE.size == aco_mod.DEFAULT_CACHE_SIZE  # restored afterwards
+    a = load_runs("cache", base=tmp_path).set_index("key").sort_index()
+    b = load_runs("cache", base=tmp_path / "small").set_index("key").sort_index()
+    assert list(a.index) == list(b.index)  # the same run keys
+    assert list(a["best_weight"]) == list(b["best_weight"])
+    ra = RunStore.for_experiment("cache", tmp_path)
+    rb = RunStore.for_experiment("cache", tmp_path / "small")
+    for key in a.index:
+        assert np.array_equal(ra.read(ra.path(key))["edges"], rb.read(rb.path(key))["edges"])
+    with pytest.raises(PlanError, match=r"runner.instance_cache = 0: give a whole number"):
+        run_study(compose_study(tmp_path, [*study, "runner.instance_cache=0"]))
 
 
 def test_stored_configs_with_other_kinds_null_fields_still_plan(tmp_path):

@@ -51,14 +51,46 @@ def test_trial_runs_have_the_runners_keys_in_one_interleaved_order(tmp_path):
 
 
 def test_a_trial_keeps_every_training_instances_precomputation(tmp_path):
-    import mwt.solvers.aco as aco
-    from mwt.tuning.racing import Race
-
     setup = prepare(compose_tune(tmp_path, ["+tune=aco_ld"]))
     ids = [i.id for i in setup.instances]
     assert ids[:4] == ["LD40-1", "LD80-1", "LD120-1", "LD160-1"]  # every size early
-    Race(setup, {})
-    assert aco._CACHE_SIZE >= len(ids) == 16  # else each run rebuilds its instance
+    assert setup.cache_size == len(ids) == 16  # else each run rebuilds its instance
+    assert prepare(compose_tune(tmp_path, ["+tune=aco_ld", "instance_cache=3"])).cache_size == 3
+    with pytest.raises(TuneConfigError, match=r"instance_cache = 0: give a whole number"):
+        prepare(compose_tune(tmp_path, ["+tune=aco_ld", "instance_cache=0"]))
+
+
+def test_the_instance_cache_changes_no_trial_and_no_record(tmp_path, monkeypatch):
+    # 2 instances raced alternately: a cache of 1 rebuilds every run's precomputation,
+    # the default (one per training instance) builds each once; the trials are the same.
+    import mwt.solvers.aco as aco
+
+    sizes: list[int] = []
+    real = aco._core.AcoInstance
+
+    def counting(pts, *args):
+        sizes.append(aco.CACHE.size)
+        return real(pts, *args)
+
+    monkeypatch.setattr(aco._core, "AcoInstance", counting)
+    got = {}
+    for cache in ("null", "1"):
+        aco.CACHE.clear()
+        sizes.clear()
+        run_tuning(compose_tune(tmp_path / cache, [*TINY, "n_trials=3", f"instance_cache={cache}"]))
+        study = load_study(tmp_path / cache, TINY)
+        got[cache] = (
+            [(t.number, t.params, t.value) for t in study.trials],
+            load_runs("tune_test", base=tmp_path / cache)
+            .sort_values("key")[["key", "best_weight"]]
+            .to_dict("list"),
+            len(sizes),
+            set(sizes),
+        )
+        assert aco.CACHE.size == aco.DEFAULT_CACHE_SIZE  # restored when the worker is done
+    assert got["null"][:2] == got["1"][:2]  # same trials, same run keys and weights
+    assert (got["null"][2], got["null"][3]) == (2, {8})  # each instance built once
+    assert (got["1"][2], got["1"][3]) == (12, {1})  # 3 trials x 4 runs, each rebuilt
 
 
 DROP = object()  # a key to delete

@@ -19,6 +19,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mwt.runner.execute import execute
 from mwt.runner.plan import Plan, PlanError, Run, build_plan
+from mwt.solvers.cache import instance_cache
 from mwt.store.configs import save_study_config
 from mwt.store.files import FULL, DiskFullError, RunStore, experiments_base
 
@@ -108,6 +109,7 @@ def check_study(cfg: DictConfig) -> Plan:
     plan.shard(int(cfg.runner.shard), int(cfg.runner.shards))
     store = RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
     policy = stale_policy(cfg.runner)
+    instance_cache_size(cfg.runner)
     if not cfg.runner.force:
         ok, _, _ = sound_records(store, plan, move=False)
         stale_runs(plan, store, ok, policy)
@@ -143,6 +145,19 @@ def sound_records(store: RunStore, plan: Plan, *, move: bool) -> tuple[set[str],
 
 #: What to do with stored runs made by another solver version.
 STALE_POLICIES = ("error", "rerun", "keep")
+
+
+def instance_cache_size(runner: Any) -> int | None:
+    """``runner.instance_cache``, checked (None: each solver's default)."""
+    from mwt.solvers.cache import check_size
+
+    size = runner.get("instance_cache")
+    if size is None:
+        return None
+    try:
+        return check_size(size, "runner.instance_cache")
+    except ValueError as e:
+        raise PlanError(f"{e} (or null: the solver's default)") from None
 
 
 def stale_policy(runner: Any) -> str:
@@ -209,6 +224,7 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
     store = RunStore.for_experiment(plan.experiment, Path(str(cfg.base)).resolve())
     summary = Summary(plan.experiment, store.root, total=len(plan.runs), planned=len(mine))
     policy = stale_policy(rc)
+    cache_size = instance_cache_size(rc)
     if rc.dry_run:
         summary.dry_run = True
         ok, _, summary.corrupt = sound_records(store, plan, move=False)
@@ -218,7 +234,8 @@ def run_study(cfg: DictConfig, plan: Plan | None = None) -> Summary:
         summary.seconds = time.perf_counter() - t0
         return summary
     try:
-        _execute_study(cfg, plan, mine, store, summary, policy)
+        with instance_cache({r.solver for r in plan.runs}, cache_size):
+            _execute_study(cfg, plan, mine, store, summary, policy)
     except (OSError, DiskFullError) as e:  # a full filesystem: one clear line, no temp file
         if isinstance(e, DiskFullError):
             where, err = e.path, e.err

@@ -5,19 +5,22 @@ docs/parameters.md for the parameters.
 The per-instance precomputation (start edges, candidate edges and their
 conflicts) is cached per process by the points' content and the parameters
 it depends on (:data:`INSTANCE_PARAMS`), so sweeps over seeds and settings
-on one instance build it once.
+on one instance build it once. :data:`CACHE` keeps the last
+:data:`DEFAULT_CACHE_SIZE`; ``runner.instance_cache`` / the tuner's
+``instance_cache`` or ``CACHE.size = N`` change that (see
+:mod:`mwt.solvers.cache`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import hashlib
-from collections import OrderedDict
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
+from mwt.solvers.cache import PrecomputeCache
 from mwt.solvers.params import ParamSpec, RustStruct, common
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
@@ -132,8 +135,14 @@ PARAMS = (
 #: the others go to each run.
 INSTANCE_PARAMS = ("candidates", "start")
 
-_CACHE: OrderedDict[tuple[str, ...], _core.AcoInstance] = OrderedDict()
-_CACHE_SIZE = 8
+#: Precomputations kept per process by default: an instance of n points takes
+#: O(n^2) memory with candidates=all (about 27 MB at n = 160, 0.2 s to build).
+DEFAULT_CACHE_SIZE = 8
+
+#: The per-process cache of :func:`aco_instance` (``CACHE.size`` is settable).
+CACHE: PrecomputeCache[_core.AcoInstance] = PrecomputeCache(
+    DEFAULT_CACHE_SIZE, "ACO precomputation (candidate edges, crossing table, start edges)"
+)
 
 
 def aco_instance(
@@ -150,15 +159,7 @@ def aco_instance(
     pts = np.ascontiguousarray(points, dtype=np.float64)
     digest = hashlib.sha256(pts.tobytes()).hexdigest() + f":{pts.shape[0]}"
     key = (digest, candidates, start, weight if start == "skeleton" else "")
-    inst = _CACHE.get(key)
-    if inst is None:
-        inst = _core.AcoInstance(pts, candidates, start, weight)
-        _CACHE[key] = inst
-        while len(_CACHE) > _CACHE_SIZE:
-            _CACHE.popitem(last=False)
-    else:
-        _CACHE.move_to_end(key)
-    return inst
+    return CACHE.get(key, lambda: _core.AcoInstance(pts, candidates, start, weight))
 
 
 def _relations(p: dict[str, Any], weight: str | None, where: str) -> None:
@@ -188,6 +189,7 @@ SPEC = register(
         "ACO-MWT ant system (Dorzán et al.)",
         version=1,
         relations=_relations,
+        cache=CACHE,
         rust=RustStruct("crates/mwt-core/src/aco/defaults.rs", "AcoParams", INSTANCE_PARAMS),
     )
 )

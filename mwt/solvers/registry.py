@@ -15,6 +15,7 @@ from mwt.arrays import as_points
 from mwt.messages import shown
 from mwt.result import Result
 from mwt.solvers import protocol
+from mwt.solvers.cache import PrecomputeCache
 from mwt.solvers.params import ParamSpec, RustStruct, params_class
 from mwt.validation import validate
 
@@ -37,6 +38,9 @@ class SolverSpec:
     for ``"aco"``), which the solver's module exports under that name. ``relations``
     checks what one parameter alone cannot (``tournament_size <= popsize``);
     ``rust`` names the core's parameter struct, whose defaults are generated.
+    ``cache`` is the solver's per-process cache of per-instance
+    precomputations, if it has one (:mod:`mwt.solvers.cache`; its size
+    changes no result).
 
     ``version`` is the solver's behaviour version: it changes whenever the same
     parameters and seed can give other output bits (edges, weight, trace).
@@ -54,6 +58,7 @@ class SolverSpec:
     version: int = field(kw_only=True)
     relations: Relations | None = field(default=None, kw_only=True)
     rust: RustStruct | None = field(default=None, kw_only=True)
+    cache: PrecomputeCache[Any] | None = field(default=None, kw_only=True, compare=False)
     params_type: type = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:

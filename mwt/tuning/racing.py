@@ -83,27 +83,10 @@ def references(setup: TuneSetup, announce: Callable[[str], None] | None = None) 
     return out
 
 
-def keep_precomputations(setup: TuneSetup) -> None:
-    """Let the solver keep the per-instance precomputation of every training instance.
-
-    A trial cycles over all of them, and the ACO facade keeps only its 8 most
-    recent instances (candidate edges and crossing table, 0.2 s to build at
-    n = 160, 27 MB): with 16 training instances every run would rebuild its
-    instance, most of a short run's time. About 110 MB for aco_ld.
-    TEMPORARY: this sets the facade's private cache size until issue 10 gives
-    it a public knob.
-    """
-    if setup.solver.name == "aco":
-        from mwt.solvers import aco
-
-        aco._CACHE_SIZE = max(aco._CACHE_SIZE, len(setup.instances))
-
-
 class Race:
     """Evaluates trials of one study in one process."""
 
     def __init__(self, setup: TuneSetup, refs: dict[str, float]) -> None:
-        keep_precomputations(setup)
         self.setup = setup
         self.refs = refs
         self.store = RunStore.for_experiment(setup.name, setup.base)

@@ -67,6 +67,8 @@ class TuneSetup:
     n_workers: int
     worker: int
     progress: bool
+    #: ``instance_cache`` as given (None: :meth:`cache_size` decides)
+    instance_cache: int | None
     mode: str
     validate: bool
     validation: dict[str, Any]
@@ -78,6 +80,21 @@ class TuneSetup:
     @property
     def n_runs(self) -> int:
         return len(self.pairs)
+
+    @property
+    def cache_size(self) -> int | None:
+        """How many per-instance precomputations a worker's solver keeps: the
+        ``instance_cache`` given, else one per training instance (at least the
+        solver's default), since a trial cycles over all of them; None for a
+        solver without such a cache."""
+        from mwt.solvers import get_solver
+
+        cache = get_solver(self.solver.name).cache
+        if cache is None:
+            return None
+        if self.instance_cache is not None:
+            return self.instance_cache
+        return max(len(self.instances), cache.default_size)
 
     @property
     def folder(self) -> Path:
@@ -218,6 +235,15 @@ def _int(c: Mapping[str, Any], key: str, minimum: int) -> int:
     return v
 
 
+def _cache_size(size: Any) -> int | None:
+    from mwt.solvers.cache import check_size
+
+    try:
+        return None if size is None else check_size(size, "instance_cache")
+    except ValueError as e:
+        raise TuneConfigError(f"{e} (or null: one per training instance)") from None
+
+
 def _seeds(c: Mapping[str, Any]) -> dict[str, Any]:
     return {"repeats": c.get("repeats"), "seed0": c.get("seed0", 0), "seeds": c.get("seeds")}
 
@@ -300,6 +326,7 @@ def prepare(cfg: DictConfig | Mapping[str, Any]) -> TuneSetup:
         n_workers=_int(c, "n_workers", 1),
         worker=_int(c, "worker", 0),
         progress=bool(c.get("progress", True)),
+        instance_cache=_cache_size(c.get("instance_cache")),
         mode=str(mode),
         validate=bool(c.get("validate", False)),
         validation=dict(c.get("validation") or {}),

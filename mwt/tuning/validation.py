@@ -113,7 +113,7 @@ def _study(setup: TuneSetup, settings: Mapping[str, Mapping[str, Any]]) -> DictC
         "instance": dict(v.get("instance") or {}),
         "solver": {"name": setup.solver.name},
         "parts": {k: {"solver": dict(s)} for k, s in settings.items()},
-        "runner": {"progress": setup.progress},
+        "runner": {"progress": setup.progress, "instance_cache": setup.instance_cache},
     }
     cfg = OmegaConf.merge(OmegaConf.structured(StudyConf), conf)
     assert isinstance(cfg, DictConfig)

@@ -31,6 +31,7 @@ import optuna
 from optuna.exceptions import ExperimentalWarning
 from optuna.trial import FrozenTrial, TrialState
 
+from mwt.solvers.cache import instance_cache
 from mwt.tuning.racing import Race, TrialError, worker_name
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
@@ -120,32 +121,35 @@ def run_worker(
     race = Race(setup, refs)
     report = WorkerReport()
     failures = 0
-    while True:
-        with lock.held():
-            fail_stale_trials(study)
-            c = counts(study)
-            trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
-        if trial is None:
-            if c.running == 0:
-                break
+    # Every trial cycles over all training instances: keep all their precomputations
+    # (else each run of a short budget would rebuild its instance).
+    with instance_cache([setup.solver.name], setup.cache_size):
+        while True:
+            with lock.held():
+                fail_stale_trials(study)
+                c = counts(study)
+                trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
+            if trial is None:
+                if c.running == 0:
+                    break
+                if on_trial is not None:
+                    on_trial(study, None)
+                time.sleep(poll)  # others' trials run; one may die and come back as a retry
+                continue
+            frozen = _run_trial(study, trial, race)
+            report.trials += 1
+            if frozen.state == TrialState.FAIL:
+                report.failed += 1
+                failures += 1
+                log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
+                if failures >= MAX_CONSECUTIVE_FAILURES:
+                    raise WorkerError(
+                        f"{failures} trials failed in a row; the last: {frozen.user_attrs.get('error')}"
+                    )
+            else:
+                failures = 0
             if on_trial is not None:
-                on_trial(study, None)
-            time.sleep(poll)  # others' trials run; one may die and come back as a retry
-            continue
-        frozen = _run_trial(study, trial, race)
-        report.trials += 1
-        if frozen.state == TrialState.FAIL:
-            report.failed += 1
-            failures += 1
-            log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
-            if failures >= MAX_CONSECUTIVE_FAILURES:
-                raise WorkerError(
-                    f"{failures} trials failed in a row; the last: {frozen.user_attrs.get('error')}"
-                )
-        else:
-            failures = 0
-        if on_trial is not None:
-            on_trial(study, frozen)
+                on_trial(study, frozen)
     report.solver_seconds = race.solver_seconds
     report.executed, report.reused = race.executed, race.reused
     report.wall_seconds = time.perf_counter() - t0

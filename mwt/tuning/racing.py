@@ -94,6 +94,8 @@ class Race:
         self.store.remove_stale_temp()
         pruner = str(setup.pruner.get("name"))
         self.per_run = reports_each_run(pruner)
+        if self.per_run:
+            import scipy.stats  # noqa: F401  (the Wilcoxon test's; now, not in the first race)
         #: without a pruner nothing reads the intermediate values (each is a storage write)
         self.reports = pruner != "none"
         self.version = get_solver(setup.solver.name).fingerprint

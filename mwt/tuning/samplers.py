@@ -69,6 +69,11 @@ PRUNERS: dict[str, Callable[..., optuna.pruners.BasePruner]] = {
     "none": optuna.pruners.NopPruner,
 }
 
+#: Pruners that read only finished trials besides the pruned one: they get a
+#: snapshot of them once per trial (:mod:`mwt.tuning.pruning`). Successive
+#: halving reads the rungs of running trials too and gets the live study.
+SNAPSHOT_PRUNERS = ("wilcoxon", "median")
+
 
 def worker_seed(conf: Mapping[str, Any], worker: int) -> int:
     """The sampler seed of worker ``worker`` (0 for the only worker of a launch)."""
@@ -119,11 +124,16 @@ def make_pruner(conf: Mapping[str, Any]) -> optuna.pruners.BasePruner:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ExperimentalWarning)
         try:
-            return factory(**dict(conf.get(str(name)) or {}))
+            pruner = factory(**dict(conf.get(str(name)) or {}))
         except TypeError as e:
             raise TuneConfigError(f"pruner.{name} (options of the {name} pruner): {e}") from None
         except ValueError as e:
             raise TuneConfigError(f"pruner {name}: {e}") from None
+    if name in SNAPSHOT_PRUNERS:
+        from mwt.tuning.pruning import PerTrialSnapshot
+
+        return PerTrialSnapshot(pruner)
+    return pruner
 
 
 def reports_each_run(pruner_name: str) -> bool:

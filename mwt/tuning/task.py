@@ -33,6 +33,9 @@ CONFIG_ATTR = "mwt:config"
 
 FINISHED_OR_FAILED = (TrialState.COMPLETE, TrialState.PRUNED, TrialState.FAIL)
 
+#: seconds between the launching process's looks at the storage (progress bar)
+POLL = 2.0
+
 
 @dataclass
 class TuneSummary:
@@ -107,8 +110,10 @@ def create_study(setup: TuneSetup) -> optuna.Study:
     return study
 
 
-def _best(study: optuna.Study) -> FrozenTrial | None:
-    done = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+def _best(study: optuna.Study | list[FrozenTrial]) -> FrozenTrial | None:
+    """The best complete trial (the lowest value, the first of equals)."""
+    trials = study if isinstance(study, list) else study.get_trials(deepcopy=False)
+    done = [t for t in trials if t.state == TrialState.COMPLETE]
     return min(done, key=lambda t: (t.value, t.number)) if done else None
 
 
@@ -129,15 +134,25 @@ class _Bar:
         )
         self.best: float | None = None
 
-    def update(self, study: optuna.Study, trial: FrozenTrial | None) -> None:
-        c = counts(study)
+    def update(
+        self,
+        study: optuna.Study,
+        trial: FrozenTrial | None,
+        trials: list[FrozenTrial] | None = None,
+    ) -> None:
+        """Show the study's state (``trials``: its trials, if just read) and ``trial``'s line."""
+        if self.bar.disable:
+            return  # no storage reads for a bar nobody sees
+        if trials is None:
+            trials = study.get_trials(deepcopy=False)
+        c = counts(trials)
         self.bar.n = min(c.finished, self.bar.total)
-        best = _best(study)
+        best = _best(trials)
         if best is not None:
             self.bar.set_postfix_str(
                 f"best {best.value:.4g} % (trial {best.number})", refresh=False
             )
-        if trial is not None and not self.bar.disable:
+        if trial is not None:
             self.bar.write(_trial_line(trial))
         self.bar.refresh()
 
@@ -187,12 +202,15 @@ def _run_processes(
     reports: list[WorkerReport] = []
     try:
         while any(p.poll() is None for p in procs):
-            time.sleep(1.0)
-            for t in study.get_trials(deepcopy=False, states=FINISHED_OR_FAILED):
-                if t.number not in seen:
+            time.sleep(POLL)
+            if bar.bar.disable:
+                continue
+            trials = study.get_trials(deepcopy=False)  # one read per poll
+            for t in trials:
+                if t.state in FINISHED_OR_FAILED and t.number not in seen:
                     seen.add(t.number)
-                    bar.update(study, t)
-            bar.update(study, None)
+                    bar.update(study, t, trials)
+            bar.update(study, None, trials)
     except KeyboardInterrupt:
         for p in procs:
             p.terminate()  # the worker fails its running trial and exits

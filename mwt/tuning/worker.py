@@ -63,8 +63,9 @@ class Counts:
         return self.finished + self.running + self.waiting
 
 
-def counts(study: optuna.Study) -> Counts:
-    trials = study.get_trials(deepcopy=False)
+def counts(study: optuna.Study | list[FrozenTrial]) -> Counts:
+    """The study's trials by state (``study``: the study, or its trials just read)."""
+    trials = study if isinstance(study, list) else study.get_trials(deepcopy=False)
     state = [t.state for t in trials]
     return Counts(
         finished=sum(s in FINISHED for s in state),
@@ -143,9 +144,8 @@ def run_worker(
                 failures += 1
                 log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
                 if failures >= MAX_CONSECUTIVE_FAILURES:
-                    raise WorkerError(
-                        f"{failures} trials failed in a row; the last: {frozen.user_attrs.get('error')}"
-                    )
+                    last = frozen.user_attrs.get("error")
+                    raise WorkerError(f"{failures} trials failed in a row; the last: {last}")
             else:
                 failures = 0
             if on_trial is not None:

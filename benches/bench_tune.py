@@ -3,25 +3,38 @@ budget (C = 50 cycles, K = 20 ants; 16 LD instances x 2 seeds = 32 runs per
 trial), with 1 and 2 worker processes, and the tuning overhead.
 
 Each measurement is the real command (``python -m mwt.tuning.app``) on a fresh
-SQLite study. The pruner is off so that every trial does its 32 runs and the
-trials of the two cases are the same amount of work per trial (TPE still
-chooses different settings, whose ACO runs differ in cost, so the speed-up is
-also given corrected by the runs' own CPU seconds, as ``bench_runner`` does).
-One more case runs the shipped Wilcoxon pruner, whose racing reports every
-run to the storage, for its overhead.
+study. For trials per minute the pruner is off, so that every trial does its
+32 runs and the trials of the two cases are the same amount of work (TPE
+still chooses different settings, whose ACO runs differ in cost, so the
+speed-up is also given corrected by the runs' own CPU seconds, as
+``bench_runner`` does). The overhead is also measured with the journal
+storage and with the shipped Wilcoxon racing (a report and a pruning check
+after every run).
 
 - trials per minute: over the span from the first trial's start to the last
-  trial's end (steady state), and over the whole command (start-up included);
-- overhead: everything but the solver's time (which includes the per-instance
-  precomputation), as a share of the workers' wall time over the span,
-  ``1 - sum(solver seconds) / (workers x span)``. Targets: >= 1.8x with 2
-  workers, overhead <= 5 %. The machine's load average is in the rows: on a
-  shared 2-core host a second worker only helps when a core is free.
+  trial's end (steady state), and over the whole command (start-up and
+  outputs included);
+- overhead, everything but the solver's time (the solver's time includes the
+  per-instance precomputation), two ways:
+  - of the wall time (the target's definition): ``1 - sum(solver seconds) /
+    (workers x span)``. On a loaded host the solver's and the rest's wall
+    times stretch differently, so this moves with the load;
+  - of the CPU time (load-independent): ``1 - solver CPU / CPU of the
+    trials``, as the command reports it ("workers: ... s CPU in trials, ... s
+    of it in the solver"): each worker's process CPU from its first trial on,
+    and each run's CPU seconds times its solver share of the run's wall time.
+    Start-up (imports, optima, worker processes) and outputs are not in it;
+    they are in the trials per minute over the whole command.
+
+Targets: >= 1.8x with 2 workers, overhead <= 5 %. The machine's load average
+is in the rows: on a shared 2-core host a second worker only helps when a
+core is free, so the speed-up is judged only on a quiet host.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -37,16 +50,20 @@ ROOT = Path(__file__).resolve().parents[1]
 
 STUDY = ["+tune=aco_ld", "budget.cycles=50", "budget.ants=20", "enqueue=[]"]
 NO_PRUNER = ["pruner.name=none"]
+JOURNAL = ["storage.url=journal"]
+#: a host whose 1-minute load average is below this before the bench is quiet
+QUIET_LOAD = 1.0
 
 
-def _measure(
-    base: Path, name: str, trials: int, workers: int, extra: list[str] = NO_PRUNER
-) -> dict[str, float]:
-    import optuna
+#: the command's account of its workers' CPU (mwt.tuning.task.TuneSummary.text)
+CPU_LINE = re.compile(r"workers: ([0-9.]+) s CPU in trials, ([0-9.]+) s of it in the solver")
 
-    from mwt.store import load_runs
 
-    args = [
+def _command(base: Path, name: str, trials: int, workers: int, extra: list[str]) -> list[str]:
+    return [
+        sys.executable,
+        "-m",
+        "mwt.tuning.app",
         *STUDY,
         *extra,
         f"name={name}",
@@ -57,24 +74,43 @@ def _measure(
         f"outputs.solver_dir={base}/tuned",
         f"outputs.reports={base}/reports",
     ]
+
+
+def _run(base: Path, cmd: list[str]) -> tuple[float, float, float]:
+    """Run ``cmd``; its wall seconds and its workers' CPU seconds in trials and in the solver."""
     env = {**os.environ, "MWT_EXPERIMENTS": str(base)}
-    s0 = _steal_seconds()
     t0 = time.perf_counter()
-    out = subprocess.run(
-        [sys.executable, "-m", "mwt.tuning.app", *args],
-        cwd=ROOT,
-        env=env,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
-    stolen = (_steal_seconds() - s0) / (wall * (os.cpu_count() or 1))
-    if out.returncode != 0:
+    found = CPU_LINE.search(out.stdout)
+    if out.returncode != 0 or found is None:
         raise RuntimeError(f"mwt tune failed:\n{out.stdout}\n{out.stderr}")
+    return wall, float(found[1]), float(found[2])
+
+
+def _trials(base: Path, name: str, extra: list[str]) -> list[Any]:
+    import optuna
+
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.load_study(study_name=name, storage=f"sqlite:///{base / name / 'optuna.db'}")
-    done = study.get_trials(deepcopy=False)
+    if extra == JOURNAL or "storage.url=journal" in extra:
+        from optuna.storages import JournalStorage
+        from optuna.storages.journal import JournalFileBackend
+
+        storage: Any = JournalStorage(JournalFileBackend(str(base / name / "journal.log")))
+    else:
+        storage = f"sqlite:///{base / name / 'optuna.db'}"
+    return optuna.load_study(study_name=name, storage=storage).get_trials(deepcopy=False)
+
+
+def _measure(
+    base: Path, name: str, trials: int, workers: int, extra: list[str]
+) -> dict[str, float]:
+    from mwt.store import load_runs
+
+    s0, load0 = _steal_seconds(), os.getloadavg()[0]
+    wall, cpu, solver_cpu = _run(base, _command(base, name, trials, workers, extra))
+    stolen = (_steal_seconds() - s0) / (wall * (os.cpu_count() or 1))
+    done = _trials(base, name, extra)
     start = min(t.datetime_start for t in done)
     end = max(t.datetime_complete for t in done)
     span = (end - start).total_seconds()
@@ -86,30 +122,36 @@ def _measure(
         "tpm": 60.0 * len(done) / span,
         "tpm_wall": 60.0 * len(done) / wall,
         "overhead": 1.0 - solver / (workers * span),
+        "cpu_overhead": 1.0 - solver_cpu / cpu,
         "work": float(runs["cpu_seconds"].sum()),
         "runs": float(len(runs)),
         "steal": stolen,
-        "load": os.getloadavg()[0],
+        "load": max(load0, os.getloadavg()[0]),
     }
 
 
 def rows_for(quick: bool, repeats: int) -> list[dict]:
     trials = 4 if quick else 12
+    load_before = os.getloadavg()[0]
     got: dict[int, list[dict[str, float]]] = {1: [], 2: []}
     with tempfile.TemporaryDirectory() as tmp:
+        base = Path(tmp)
         for rep in range(repeats):  # interleaved, so that a burst of load hits both
             for workers in (1, 2):
-                got[workers].append(_measure(Path(tmp), f"w{workers}r{rep}", trials, workers))
-        # the shipped pruner (Wilcoxon): each run is reported to the storage
-        raced = _measure(Path(tmp), "raced", trials, 1, extra=[])
+                got[workers].append(_measure(base, f"w{workers}r{rep}", trials, workers, NO_PRUNER))
+        journal = _measure(base, "journal", trials, 1, [*NO_PRUNER, *JOURNAL])
+        raced = _measure(base, "raced", trials, 1, [])  # the shipped Wilcoxon racing
     best = {w: max(v, key=lambda m: m["tpm"]) for w, v in got.items()}
-    quiet = all(best[w]["steal"] < QUIET for w in best)
+    quiet = load_before < QUIET_LOAD and all(best[w]["steal"] < QUIET for w in best)
 
     def row(case: str, value: float, unit: str, target: str = "", met: Any = "") -> dict:
         return {"case": case, "value": value, "unit": unit, "target": target, "met": met}
 
-    def each(w: int, key: str, fmt: str) -> str:
-        return ", ".join(fmt.format(m[key]) for m in got[w])
+    def each(ms: list[dict[str, float]], key: str, fmt: str) -> str:
+        return ", ".join(fmt.format(m[key]) for m in ms)
+
+    def load(ms: list[dict[str, float]]) -> str:
+        return f"load average {each(ms, 'load', '{:.1f}')}"
 
     speedup = best[2]["tpm"] / best[1]["tpm"]
     corrected = float(
@@ -124,56 +166,63 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
     for w in (1, 2):
         rows.append(
             row(
-                f"{w} worker(s): trials/min, first trial start to last end "
-                f"({trials} trials x 32 runs; best of {repeats}: {each(w, 'tpm', '{:.1f}')}; "
-                f"stolen CPU {each(w, 'steal', '{:.0%}')}; load average "
-                f"{each(w, 'load', '{:.1f}')})",
+                f"{w} worker(s), SQLite: trials/min, first trial start to last end "
+                f"({trials} trials x 32 runs, pruner off; best of {repeats}: "
+                f"{each(got[w], 'tpm', '{:.1f}')}; {load(got[w])})",
                 best[w]["tpm"],
                 "trials/min",
             )
         )
+    rows.append(
+        row(
+            f"speed-up of 2 workers (trials/min; load average {load_before:.1f} before the bench)",
+            speedup,
+            "x",
+            ">= 1.8",
+            (speedup >= 1.8) if quiet else f"host busy (load {load_before:.1f})",
+        )
+    )
+    rows.append(
+        row("the same, median over repetitions, corrected by the runs' CPU seconds", corrected, "x")
+    )
+    for w in (1, 2):
         rows.append(
             row(
-                f"{w} worker(s): trials/min over the whole command (start-up, outputs)",
+                f"{w} worker(s): trials/min over the whole command (start-up, outputs: "
+                f"{each(got[w], 'wall', '{:.1f}')} s)",
                 best[w]["tpm_wall"],
                 "trials/min",
             )
         )
+    cases = [
+        ("1 worker, SQLite (the default storage), pruner off", got[1]),
+        ("2 workers, SQLite, pruner off", got[2]),
+        ("1 worker, journal storage, pruner off", [journal]),
+        ("1 worker, SQLite, the shipped Wilcoxon racing (a report + check per run)", [raced]),
+    ]
+    for label, ms in cases:
+        m = min(ms, key=lambda m: m["cpu_overhead"])
         rows.append(
             row(
-                f"{w} worker(s): overhead, 1 - solver seconds / (workers x span) "
-                f"({each(w, 'overhead', '{:.1%}')})",
-                100.0 * best[w]["overhead"],
+                f"{label}: overhead, share of the CPU time of the trials "
+                f"({each(ms, 'cpu_overhead', '{:.1%}')}; {load(ms)})",
+                100.0 * m["cpu_overhead"],
                 "%",
                 "<= 5",
-                best[w]["overhead"] <= 0.05,
+                m["cpu_overhead"] <= 0.05,
             )
         )
-    rows.append(
-        row(
-            "1 worker, the shipped Wilcoxon pruner (a report per run; trials pruned): overhead",
-            100.0 * raced["overhead"],
-            "%",
-            "<= 5",
-            raced["overhead"] <= 0.05,
+        m = min(ms, key=lambda m: m["overhead"])
+        rows.append(
+            row(
+                f"{label}: overhead, share of the wall time, 1 - solver s / (workers x span) "
+                f"({each(ms, 'overhead', '{:.1%}')})",
+                100.0 * m["overhead"],
+                "%",
+                "<= 5",
+                (m["overhead"] <= 0.05) if quiet else f"host busy (load {load_before:.1f})",
+            )
         )
-    )
-    rows.append(
-        row(
-            "speed-up of 2 workers (trials/min)",
-            speedup,
-            "x",
-            ">= 1.8",
-            (speedup >= 1.8) if quiet else f"host busy (> {QUIET:.0%} stolen)",
-        )
-    )
-    rows.append(
-        row(
-            "the same, median over repetitions, corrected by the runs' own CPU seconds",
-            corrected,
-            "x",
-        )
-    )
     return rows
 
 

@@ -77,7 +77,11 @@ def test_the_instance_cache_changes_no_trial_and_no_record(tmp_path, monkeypatch
     for cache in ("null", "1"):
         aco.CACHE.clear()
         sizes.clear()
-        run_tuning(compose_tune(tmp_path / cache, [*TINY, "n_trials=3", f"instance_cache={cache}"]))
+        s = run_tuning(
+            compose_tune(tmp_path / cache, [*TINY, "n_trials=3", f"instance_cache={cache}"])
+        )
+        assert s.cpu_seconds > s.solver_cpu_seconds > 0  # the launch's CPU account
+        assert "s of it in the solver (tuning overhead" in s.text()
         study = load_study(tmp_path / cache, TINY)
         got[cache] = (
             [(t.number, t.params, t.value) for t in study.trials],

@@ -101,6 +101,9 @@ class Race:
         self.version = get_solver(setup.solver.name).fingerprint
         #: solver seconds of the runs this process executed (not those read back)
         self.solver_seconds = 0.0
+        #: their CPU seconds in the solver: each run's CPU times its solver share of
+        #: the run's wall time (the rest of a run is its validation and record)
+        self.solver_cpu_seconds = 0.0
         self.executed = 0
         self.reused = 0
 
@@ -141,7 +144,7 @@ class Race:
         except PlanError as e:
             raise TrialError(f"invalid setting {params}: {e}") from None
         gaps: list[float] = []
-        seconds = 0.0
+        seconds = cpu = 0.0
         executed = 0
         try:
             for step, run in enumerate(runs):
@@ -154,6 +157,7 @@ class Race:
                 if ran:
                     executed += 1
                     seconds += float(rec["solver_seconds"] or 0.0)
+                    cpu += solver_cpu(rec)
                 ref = self.refs[run.instance.sha256]
                 gaps.append(100.0 * (float(rec["best_weight"]) - ref) / ref)
                 if not self.reports:
@@ -166,6 +170,7 @@ class Race:
                     )
         finally:
             self.solver_seconds += seconds
+            self.solver_cpu_seconds += cpu
             self.executed += executed
             self.reused += len(gaps) - executed
             if gaps:
@@ -174,6 +179,14 @@ class Race:
                 trial.set_user_attr("solver_seconds", seconds)
                 trial.set_user_attr("mean_gap_pct", statistics.fmean(gaps))
         return statistics.fmean(gaps)
+
+
+def solver_cpu(rec: dict[str, Any]) -> float:
+    """A record's CPU seconds in the solver (its CPU times the solver's share of its wall)."""
+    wall = float(rec.get("wall_seconds") or 0.0)
+    if wall <= 0.0:
+        return 0.0
+    return float(rec.get("cpu_seconds") or 0.0) * float(rec["solver_seconds"] or 0.0) / wall
 
 
 def worker_name() -> str:

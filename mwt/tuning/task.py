@@ -50,6 +50,9 @@ class TuneSummary:
     ran: int = 0
     seconds: float = 0.0
     solver_seconds: float = 0.0
+    #: CPU seconds of this launch's workers from their first trial on, and the solver's part
+    cpu_seconds: float = 0.0
+    solver_cpu_seconds: float = 0.0
     best_value: float | None = None
     best_trial: int | None = None
     best_params: dict[str, Any] = field(default_factory=dict)
@@ -69,6 +72,12 @@ class TuneSummary:
             f"{self.ran} of them during this launch ({self.seconds:.1f} s)",
             f"storage: {self.storage}   (open it: {self.dashboard})",
         ]
+        if self.cpu_seconds > 0:
+            lines.append(
+                f"workers: {self.cpu_seconds:.2f} s CPU in trials, "
+                f"{self.solver_cpu_seconds:.2f} s of it in the solver "
+                f"(tuning overhead {1 - self.solver_cpu_seconds / self.cpu_seconds:.1%})"
+            )
         if self.best_trial is not None:
             lines.append(
                 f"best: trial {self.best_trial}, mean gap {self.best_value:.4g} %, "
@@ -271,6 +280,8 @@ def run_tuning(cfg: DictConfig | Mapping[str, Any]) -> TuneSummary:
     summary.pruned = len(study.get_trials(deepcopy=False, states=(TrialState.PRUNED,)))
     summary.failed = after.failed
     summary.solver_seconds = sum(r.solver_seconds for r in reports)
+    summary.cpu_seconds = sum(r.cpu_seconds for r in reports)
+    summary.solver_cpu_seconds = sum(r.solver_cpu_seconds for r in reports)
     best = _best(study)
     if best is not None:
         from mwt.tuning.outputs import write_outputs

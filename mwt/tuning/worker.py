@@ -101,6 +101,10 @@ class WorkerReport:
     wall_seconds: float = 0.0
     executed: int = 0
     reused: int = 0
+    #: CPU seconds of this worker process from its first trial on (all of it: the
+    #: solver, records, storage, sampler, pruner, heartbeat), and the solver's part
+    cpu_seconds: float = 0.0
+    solver_cpu_seconds: float = 0.0
 
 
 def run_worker(
@@ -122,6 +126,7 @@ def run_worker(
     race = Race(setup, refs)
     report = WorkerReport()
     failures = 0
+    cpu0 = time.process_time()
     # Every trial cycles over all training instances: keep all their precomputations
     # (else each run of a short budget would rebuild its instance).
     with instance_cache([setup.solver.name], setup.cache_size):
@@ -151,6 +156,8 @@ def run_worker(
             if on_trial is not None:
                 on_trial(study, frozen)
     report.solver_seconds = race.solver_seconds
+    report.cpu_seconds = time.process_time() - cpu0
+    report.solver_cpu_seconds = race.solver_cpu_seconds
     report.executed, report.reused = race.executed, race.reused
     report.wall_seconds = time.perf_counter() - t0
     return report

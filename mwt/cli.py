@@ -225,7 +225,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar="EXPR",
         help="report only the runs for which EXPR holds, e.g. 'elitist_weight == 1' "
         "(parameters by name; also instance_id, n, solver, part, seed, weight); "
-        "written to OUT/NAME/<EXPR>/",
+        "written to OUT/NAME/<EXPR>/ (or OUT/NAME/LABEL/ with --label)",
+    )
+    rep.add_argument(
+        "--label",
+        default=None,
+        help="folder name of a --where report instead of the expression, e.g. 'e=25'",
     )
     rep.add_argument("--top", type=int, default=4, help="best settings per instance (default 4)")
     rep.add_argument(
@@ -529,6 +534,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
         where=args.where,
         save_optima=args.save_optima,
         top=args.top,
+        label=args.label,
     )
     print(f"wrote {folder}/index.md and index.html (tables/: CSV, Markdown, LaTeX; figures/)")
     return EXIT_OK

@@ -165,6 +165,13 @@ def test_where_filter_and_partial_study(tmp_path: Path) -> None:
     assert "param.beta" not in t and (t["solver"] == "aco").sum() == 2 * 4
     with pytest.raises(ValueError, match="gamma"):
         write_report("part", base=base, out=tmp_path / "rep", where="gamma == 1")
+    named = write_report("part", base=base, out=tmp_path / "rep", where="beta == 5", label="b5")
+    assert named == tmp_path / "rep" / "part" / "b5" and (named / "index.md").is_file()
+    for bad, words in (("../up", "folder name"), ("b 5", "folder name")):
+        with pytest.raises(ValueError, match=words):
+            write_report("part", base=base, out=tmp_path / "rep", where="beta == 5", label=bad)
+    with pytest.raises(ValueError, match="give --where"):
+        write_report("part", base=base, out=tmp_path / "rep", label="b5")
 
 
 def test_cli_errors_exit_2(tmp_path: Path) -> None:

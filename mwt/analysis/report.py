@@ -84,6 +84,18 @@ def where_slug(expr: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.=,<>+-]", "_", s)[:80]
 
 
+def _subfolder(where: str | None, label: str | None) -> str:
+    if label is None:
+        return where_slug(where) if where else ""
+    if not where:
+        raise ReportError(f"--label {label!r} names a filtered report: give --where as well")
+    if not re.fullmatch(r"[A-Za-z0-9_.=,+-]+", label):
+        raise ReportError(
+            f"--label {label!r}: use letters, digits and _ . = , + - only (it is a folder name)"
+        )
+    return label
+
+
 def write_report(
     name: str,
     *,
@@ -93,6 +105,7 @@ def write_report(
     where: str | None = None,
     save_optima: bool = False,
     top: int = 4,
+    label: str | None = None,
 ) -> Path:
     """Analyse study ``name`` and write its report; returns the report folder.
 
@@ -106,6 +119,8 @@ def write_report(
         save_optima: store newly solved optima of committed instances in the
             shared cache (``instances/optima.csv``) instead of the study's.
         top: how many best settings per instance (Dorzán et al.: 4, ties kept).
+        label: the folder name of a filtered report instead of the slug of
+            ``where`` (``<out>/<name>/<label>/``), e.g. ``e=25``.
 
     Raises:
         StoreError: no such study. ReportError: the study has no finished run,
@@ -140,7 +155,7 @@ def write_report(
         opt = {}
     else:
         opt = dict(optima)
-    folder = Path(out) / name / (where_slug(where) if where else "")
+    folder = Path(out) / name / _subfolder(where, label)
     _clean(folder)
     doc = _document(name, df, ok, plan, opt, folder, where=where, top=top)
     doc.write(folder)

@@ -27,7 +27,7 @@ space:
   beta: {low: 0.0, high: 12.0}
   rho: {low: 0.01, high: 1.0, log: true}
   elitist: {choices: [false, true]}
-  elitist_weight: {low: 0.1, high: 20.0, log: true, when: {elitist: true}}
+  elitist_weight: {low: 0.1, high: 100.0, log: true, when: {elitist: true}}  # up to 2K ants (REPRODUCTION.md, the e sweep)
   criterion: {choices: [1, 2, 3]}
   heuristic: {choices: [inverse_distance, inverse_weight]}
 

@@ -83,27 +83,10 @@ def references(setup: TuneSetup, announce: Callable[[str], None] | None = None) 
     return out
 
 
-def keep_precomputations(setup: TuneSetup) -> None:
-    """Let the solver keep the per-instance precomputation of every training instance.
-
-    A trial cycles over all of them, and the ACO facade keeps only its 8 most
-    recent instances (candidate edges and crossing table, 0.2 s to build at
-    n = 160, 27 MB): with 16 training instances every run would rebuild its
-    instance, most of a short run's time. About 110 MB for aco_ld.
-    TEMPORARY: this sets the facade's private cache size until issue 10 gives
-    it a public knob.
-    """
-    if setup.solver.name == "aco":
-        from mwt.solvers import aco
-
-        aco._CACHE_SIZE = max(aco._CACHE_SIZE, len(setup.instances))
-
-
 class Race:
     """Evaluates trials of one study in one process."""
 
     def __init__(self, setup: TuneSetup, refs: dict[str, float]) -> None:
-        keep_precomputations(setup)
         self.setup = setup
         self.refs = refs
         self.store = RunStore.for_experiment(setup.name, setup.base)
@@ -111,11 +94,16 @@ class Race:
         self.store.remove_stale_temp()
         pruner = str(setup.pruner.get("name"))
         self.per_run = reports_each_run(pruner)
+        if self.per_run:
+            import scipy.stats  # noqa: F401  (the Wilcoxon test's; now, not in the first race)
         #: without a pruner nothing reads the intermediate values (each is a storage write)
         self.reports = pruner != "none"
         self.version = get_solver(setup.solver.name).fingerprint
         #: solver seconds of the runs this process executed (not those read back)
         self.solver_seconds = 0.0
+        #: their CPU seconds in the solver: each run's CPU times its solver share of
+        #: the run's wall time (the rest of a run is its validation and record)
+        self.solver_cpu_seconds = 0.0
         self.executed = 0
         self.reused = 0
 
@@ -156,7 +144,7 @@ class Race:
         except PlanError as e:
             raise TrialError(f"invalid setting {params}: {e}") from None
         gaps: list[float] = []
-        seconds = 0.0
+        seconds = cpu = 0.0
         executed = 0
         try:
             for step, run in enumerate(runs):
@@ -169,6 +157,7 @@ class Race:
                 if ran:
                     executed += 1
                     seconds += float(rec["solver_seconds"] or 0.0)
+                    cpu += solver_cpu(rec)
                 ref = self.refs[run.instance.sha256]
                 gaps.append(100.0 * (float(rec["best_weight"]) - ref) / ref)
                 if not self.reports:
@@ -181,6 +170,7 @@ class Race:
                     )
         finally:
             self.solver_seconds += seconds
+            self.solver_cpu_seconds += cpu
             self.executed += executed
             self.reused += len(gaps) - executed
             if gaps:
@@ -189,6 +179,14 @@ class Race:
                 trial.set_user_attr("solver_seconds", seconds)
                 trial.set_user_attr("mean_gap_pct", statistics.fmean(gaps))
         return statistics.fmean(gaps)
+
+
+def solver_cpu(rec: dict[str, Any]) -> float:
+    """A record's CPU seconds in the solver (its CPU times the solver's share of its wall)."""
+    wall = float(rec.get("wall_seconds") or 0.0)
+    if wall <= 0.0:
+        return 0.0
+    return float(rec.get("cpu_seconds") or 0.0) * float(rec["solver_seconds"] or 0.0) / wall
 
 
 def worker_name() -> str:

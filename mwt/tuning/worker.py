@@ -31,6 +31,7 @@ import optuna
 from optuna.exceptions import ExperimentalWarning
 from optuna.trial import FrozenTrial, TrialState
 
+from mwt.solvers.cache import instance_cache
 from mwt.tuning.racing import Race, TrialError, worker_name
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
@@ -62,8 +63,9 @@ class Counts:
         return self.finished + self.running + self.waiting
 
 
-def counts(study: optuna.Study) -> Counts:
-    trials = study.get_trials(deepcopy=False)
+def counts(study: optuna.Study | list[FrozenTrial]) -> Counts:
+    """The study's trials by state (``study``: the study, or its trials just read)."""
+    trials = study if isinstance(study, list) else study.get_trials(deepcopy=False)
     state = [t.state for t in trials]
     return Counts(
         finished=sum(s in FINISHED for s in state),
@@ -99,6 +101,10 @@ class WorkerReport:
     wall_seconds: float = 0.0
     executed: int = 0
     reused: int = 0
+    #: CPU seconds of this worker process from its first trial on (all of it: the
+    #: solver, records, storage, sampler, pruner, heartbeat), and the solver's part
+    cpu_seconds: float = 0.0
+    solver_cpu_seconds: float = 0.0
 
 
 def run_worker(
@@ -120,33 +126,38 @@ def run_worker(
     race = Race(setup, refs)
     report = WorkerReport()
     failures = 0
-    while True:
-        with lock.held():
-            fail_stale_trials(study)
-            c = counts(study)
-            trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
-        if trial is None:
-            if c.running == 0:
-                break
+    cpu0 = time.process_time()
+    # Every trial cycles over all training instances: keep all their precomputations
+    # (else each run of a short budget would rebuild its instance).
+    with instance_cache([setup.solver.name], setup.cache_size):
+        while True:
+            with lock.held():
+                fail_stale_trials(study)
+                c = counts(study)
+                trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
+            if trial is None:
+                if c.running == 0:
+                    break
+                if on_trial is not None:
+                    on_trial(study, None)
+                time.sleep(poll)  # others' trials run; one may die and come back as a retry
+                continue
+            frozen = _run_trial(study, trial, race)
+            report.trials += 1
+            if frozen.state == TrialState.FAIL:
+                report.failed += 1
+                failures += 1
+                log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
+                if failures >= MAX_CONSECUTIVE_FAILURES:
+                    last = frozen.user_attrs.get("error")
+                    raise WorkerError(f"{failures} trials failed in a row; the last: {last}")
+            else:
+                failures = 0
             if on_trial is not None:
-                on_trial(study, None)
-            time.sleep(poll)  # others' trials run; one may die and come back as a retry
-            continue
-        frozen = _run_trial(study, trial, race)
-        report.trials += 1
-        if frozen.state == TrialState.FAIL:
-            report.failed += 1
-            failures += 1
-            log.warning("trial %d failed: %s", frozen.number, frozen.user_attrs.get("error"))
-            if failures >= MAX_CONSECUTIVE_FAILURES:
-                raise WorkerError(
-                    f"{failures} trials failed in a row; the last: {frozen.user_attrs.get('error')}"
-                )
-        else:
-            failures = 0
-        if on_trial is not None:
-            on_trial(study, frozen)
+                on_trial(study, frozen)
     report.solver_seconds = race.solver_seconds
+    report.cpu_seconds = time.process_time() - cpu0
+    report.solver_cpu_seconds = race.solver_cpu_seconds
     report.executed, report.reused = race.executed, race.reused
     report.wall_seconds = time.perf_counter() - t0
     return report

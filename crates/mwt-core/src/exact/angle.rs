@@ -84,4 +84,3 @@ mod tests {
         assert!(worst <= 4e-16 * PI * 2.0, "worst error {worst:e}");
     }
 }
-

@@ -665,13 +665,7 @@ fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
 /// is searched over the tree nodes that meet its (slightly enlarged)
 /// triangle, so a long edge costs the points near its diamond, not those of
 /// the diamond's bounding box.
-fn survives_explicit(
-    t: &KdTree,
-    grid: &RangeGrid,
-    p_idx: usize,
-    q_idx: usize,
-    tan_t: f64,
-) -> bool {
+fn survives_explicit(t: &KdTree, grid: &RangeGrid, p_idx: usize, q_idx: usize, tan_t: f64) -> bool {
     let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);

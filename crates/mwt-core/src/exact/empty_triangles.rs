@@ -7,6 +7,7 @@
 use super::diamond::box_meets_triangle;
 use super::graph::CandidateGraph;
 use super::kd_tree::KdTree;
+use crate::geometry::points::Point;
 use crate::geometry::predicates::orient;
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
@@ -160,24 +161,133 @@ impl EmptyTriangles {
 fn is_empty(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
     let pts = &tree.pts;
     let [a, b, c] = tri.map(|i| pts[i]);
-    let inside = |k: usize| {
-        if k == tri[0] || k == tri[1] || k == tri[2] {
-            return false;
-        }
-        let p = pts[k];
-        orient(a, b, p) == Ordering::Greater
-            && orient(b, c, p) == Ordering::Greater
-            && orient(c, a, p) == Ordering::Greater
-    };
     let (lx, ly) = (a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y));
     let (hx, hy) = (a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y));
     if grid.count_in_box(lx, ly, hx, hy) > TREE_FROM {
-        let eps = 1e-9 * ((hx - lx) + (hy - ly));
-        let t = [a, b, c];
-        return !tree.any_in_nodes(|nd| box_meets_triangle(nd, &t, eps), inside);
+        is_empty_in_tree(tree, tri)
+    } else {
+        is_empty_in_grid(tree, grid, tri)
     }
-    !grid.any_in_box(lx, ly, hx, hy, |k| inside(k as usize))
+}
+
+/// Is point `k` strictly inside the ccw triangle `tri` (not one of its corners)?
+#[inline]
+fn strictly_inside(pts: &[Point], tri: [usize; 3], k: usize) -> bool {
+    if k == tri[0] || k == tri[1] || k == tri[2] {
+        return false;
+    }
+    let [a, b, c] = tri.map(|i| pts[i]);
+    let p = pts[k];
+    orient(a, b, p) == Ordering::Greater
+        && orient(b, c, p) == Ordering::Greater
+        && orient(c, a, p) == Ordering::Greater
+}
+
+/// [`is_empty`] over the grid cells under the triangle's box.
+fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
+    let pts = &tree.pts;
+    let [a, b, c] = tri.map(|i| pts[i]);
+    !grid.any_in_box(
+        a.x.min(b.x).min(c.x),
+        a.y.min(b.y).min(c.y),
+        a.x.max(b.x).max(c.x),
+        a.y.max(b.y).max(c.y),
+        |k| strictly_inside(pts, tri, k as usize),
+    )
+}
+
+/// [`is_empty`] over the tree nodes that meet the triangle (grown by a margin).
+fn is_empty_in_tree(tree: &KdTree, tri: [usize; 3]) -> bool {
+    let pts = &tree.pts;
+    let t = tri.map(|i| pts[i]);
+    let eps = 1e-9
+        * (t[0].x.max(t[1].x).max(t[2].x) - t[0].x.min(t[1].x).min(t[2].x)
+            + t[0].y.max(t[1].y).max(t[2].y)
+            - t[0].y.min(t[1].y).min(t[2].y));
+    !tree.any_in_nodes(
+        |nd| box_meets_triangle(nd, &t, eps),
+        |k| strictly_inside(pts, tri, k),
+    )
 }
 
 /// Triangles whose box holds more grid points than this are scanned over the tree.
 const TREE_FROM: usize = 48;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The grid scan and the tree scan agree on every triangle, on dense
+    /// clusters in a sparse background (where the tree path is taken).
+    #[test]
+    fn grid_and_tree_scans_agree() {
+        let mut rng = Pcg64::seed_from_u64(5);
+        let mut xy = Vec::new();
+        for _ in 0..4 {
+            let (cx, cy) = (rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0);
+            for _ in 0..500 {
+                xy.push(Point::new(
+                    cx + rng.random::<f64>() * 5.0,
+                    cy + rng.random::<f64>() * 5.0,
+                ));
+            }
+        }
+        for _ in 0..200 {
+            xy.push(Point::new(
+                rng.random::<f64>() * 1000.0,
+                rng.random::<f64>() * 1000.0,
+            ));
+        }
+        // Integer points too: many collinear triples and points on sides.
+        for x in 0..20 {
+            for y in 0..20 {
+                xy.push(Point::new(500.0 + x as f64, 500.0 + y as f64));
+            }
+        }
+        let tree = KdTree::new(&xy);
+        let grid = RangeGrid::new(&tree.pts, 1.0);
+        let n = xy.len();
+        let (mut crowded, mut empty) = (0, 0);
+        for _ in 0..20_000 {
+            let i = rng.random_range(0..n);
+            // Mostly near neighbours in the tree order, some far.
+            let j = if rng.random::<f64>() < 0.8 {
+                (i + rng.random_range(1..40)) % n
+            } else {
+                rng.random_range(0..n)
+            };
+            let k = if rng.random::<f64>() < 0.8 {
+                (i + rng.random_range(1..40)) % n
+            } else {
+                rng.random_range(0..n)
+            };
+            if i == j || j == k || i == k {
+                continue;
+            }
+            let tri = match orient(tree.pts[i], tree.pts[j], tree.pts[k]) {
+                Ordering::Equal => continue,
+                Ordering::Greater => [i, j, k],
+                Ordering::Less => [i, k, j],
+            };
+            let g = is_empty_in_grid(&tree, &grid, tri);
+            assert_eq!(g, is_empty_in_tree(&tree, tri), "triangle {tri:?}");
+            let [a, b, c] = tri.map(|v| tree.pts[v]);
+            crowded += usize::from(
+                grid.count_in_box(
+                    a.x.min(b.x).min(c.x),
+                    a.y.min(b.y).min(c.y),
+                    a.x.max(b.x).max(c.x),
+                    a.y.max(b.y).max(c.y),
+                ) > TREE_FROM,
+            );
+            empty += usize::from(g);
+        }
+        // Both paths and both answers occur.
+        assert!(
+            crowded > 1000 && empty > 1000,
+            "crowded {crowded}, empty {empty}"
+        );
+    }
+}

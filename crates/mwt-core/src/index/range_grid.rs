@@ -117,7 +117,14 @@ impl RangeGrid {
     /// As [`RangeGrid::for_each_in_box`], stopping at the first point for
     /// which `f` returns true; returns whether one did.
     #[inline]
-    pub fn any_in_box(&self, lx: f64, ly: f64, hx: f64, hy: f64, mut f: impl FnMut(u32) -> bool) -> bool {
+    pub fn any_in_box(
+        &self,
+        lx: f64,
+        ly: f64,
+        hx: f64,
+        hy: f64,
+        mut f: impl FnMut(u32) -> bool,
+    ) -> bool {
         let mx = (hx - lx).abs() * 1e-9 + self.cx * 1e-9;
         let my = (hy - ly).abs() * 1e-9 + self.cy * 1e-9;
         let (ax, bx) = (self.ix(lx - mx), self.ix(hx + mx));

@@ -165,6 +165,8 @@ def run(quick: bool = False) -> tuple[str, list[dict]]:
                     "total_s": r["seconds"],
                     "cpu_s": r["cpu_s"],
                     **{p.removesuffix("_s"): r[p] for p in PHASES},
+                    # After the faces: final sort, certificate check, weight.
+                    "other": r.get("other_s", ""),
                     "peak_MiB": r["peak_mib"],
                     "KiB/pt": r["peak_mib"] * 1024 / r["n"],
                     "cand/n": r["candidate_edges"] / r["n"],

@@ -5,13 +5,14 @@ the first-, best- and random-improvement pivot rules (Rust core,
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
-from mwt.solvers.local_search import BUDGET, budget_kwargs, result, start
-from mwt.solvers.params import ParamSpec
+from mwt.solvers.local_search import BUDGET, start
+from mwt.solvers.params import ParamSpec, RustStruct
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -33,11 +34,20 @@ def run_hc(
 ) -> dict[str, Any]:
     """The solver core registered as ``"hc"``."""
     with progress_callback(progress, desc="hc", unit="it") as callback:
-        out = _core.hc_solve(
-            pts, weight, int(seed or 0), variant=p.variant, progress=callback, **budget_kwargs(p)
-        )
-    return result(out)
+        return _core.hc_solve(pts, weight, int(seed or 0), dataclasses.asdict(p), progress=callback)
 
 
-SPEC = register(SolverSpec("hc", PARAMS, run_hc, True, "hill climbing over edge flips", version=1))
+SPEC = register(
+    SolverSpec(
+        "hc",
+        PARAMS,
+        run_hc,
+        True,
+        "hill climbing over edge flips",
+        version=1,
+        rust=RustStruct(
+            "crates/mwt-core/src/flip_search/hill_climbing_defaults.rs", "HillClimbingParams"
+        ),
+    )
+)
 HcParams = SPEC.params_type

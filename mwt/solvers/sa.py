@@ -5,13 +5,14 @@ docs/local_search.md for the algorithm, the parameters and measured figures.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
 
 from mwt import _core
-from mwt.solvers.local_search import BUDGET, budget_kwargs, result, start
-from mwt.solvers.params import ParamSpec, common
+from mwt.solvers.local_search import BUDGET, start
+from mwt.solvers.params import ParamSpec, RustStruct, common
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -82,33 +83,18 @@ def run_sa(
 ) -> dict[str, Any]:
     """The solver core registered as ``"sa"``."""
     with progress_callback(progress, desc="sa", unit="T") as callback:
-        out = _core.sa_solve(
-            pts,
-            weight,
-            int(seed or 0),
-            t0=p.t0,
-            p0=p.p0,
-            alpha=p.alpha,
-            sweeps=p.sweeps,
-            t_final_ratio=p.t_final_ratio,
-            stagnation=p.stagnation,
-            progress=callback,
-            **budget_kwargs(p),
-        )
-    return result(
-        out,
-        (
-            "t0",
-            "temperature_steps",
-            "moves_per_temperature",
-            "accepted_uphill",
-            "rejected",
-            "illegal",
-        ),
-    )
+        return _core.sa_solve(pts, weight, int(seed or 0), dataclasses.asdict(p), progress=callback)
 
 
 SPEC = register(
-    SolverSpec("sa", PARAMS, run_sa, True, "simulated annealing over edge flips", version=1)
+    SolverSpec(
+        "sa",
+        PARAMS,
+        run_sa,
+        True,
+        "simulated annealing over edge flips",
+        version=1,
+        rust=RustStruct("crates/mwt-core/src/flip_search/annealing_defaults.rs", "AnnealingParams"),
+    )
 )
 SaParams = SPEC.params_type

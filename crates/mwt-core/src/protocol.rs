@@ -4,8 +4,12 @@
 //!
 //! A solver starts a [`Monitor`] with its [`Budget`] and a progress
 //! callback, calls [`Monitor::end_iteration`] after every iteration (an ACO
-//! cycle, a GA generation) and stops when it returns a [`StopReason`];
-//! [`Monitor::finish`] then builds the [`Outcome`]. The names are those of
+//! cycle, a GA generation, an annealing step) and stops when it returns a
+//! [`StopReason`]; [`Monitor::finish`] then builds the [`Outcome`]. A local
+//! search, whose iterations are many cheap evaluations, also asks
+//! [`Monitor::before_evaluation`] inside an iteration (evaluation budget,
+//! target, time limit), and starts from the weight of its start solution
+//! ([`Monitor::with_start_weight`]). The names are those of
 //! the records (`mwt/solvers/protocol.py`): trace `iteration`, `evaluations`,
 //! `seconds`, `best` plus the solver's own series; info `stop_reason` and
 //! `iterations` plus the solver's own figures.
@@ -53,8 +57,9 @@ impl StopReason {
 /// The stop rules and the progress period of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
-    /// Iterations at most (>= 1).
-    pub iterations: usize,
+    /// Iterations at most (>= 1); None: no iteration budget (hill climbing
+    /// runs to a local optimum).
+    pub iterations: Option<usize>,
     /// Stop once this many solutions were evaluated.
     pub evaluations: Option<u64>,
     /// Stop once this many seconds have passed (breaks reproducibility).
@@ -69,7 +74,8 @@ pub struct Budget {
 
 impl Budget {
     pub fn debug_check(&self) {
-        debug_assert!(self.iterations >= 1, "iterations must be >= 1");
+        debug_assert!(self.iterations != Some(0), "iterations must be >= 1");
+        debug_assert!(self.evaluations != Some(0), "evaluations must be >= 1");
         debug_assert!(self.progress_every >= 1, "progress_every must be >= 1");
         debug_assert!(self.stagnation != Some(0), "stagnation must be >= 1");
         debug_assert!(
@@ -88,7 +94,7 @@ impl Budget {
 pub struct Status {
     /// Iterations done.
     pub iteration: usize,
-    /// The iteration budget.
+    /// The iteration budget (0: none).
     pub iterations: usize,
     /// Best-so-far weight.
     pub best: f64,
@@ -179,6 +185,10 @@ impl Outcome {
 /// the run (at the end of that iteration, keeping the best so far).
 pub type Progress<'a> = &'a mut dyn FnMut(Status) -> bool;
 
+/// Evaluations between two reads of the clock in
+/// [`Monitor::before_evaluation`].
+pub const CLOCK_EVERY: u64 = 256;
+
 /// Keeps the clock, the stop rules, the progress reports and the shared
 /// trace series of one run.
 pub struct Monitor<'a> {
@@ -195,7 +205,7 @@ impl<'a> Monitor<'a> {
     /// Start the clock of a run.
     pub fn start(budget: Budget, progress: Progress<'a>) -> Self {
         budget.debug_check();
-        let rows = budget.iterations.min(1 << 16) + 1;
+        let rows = budget.iterations.unwrap_or(0).min(1 << 16) + 1;
         Monitor {
             budget,
             started: Instant::now(),
@@ -211,6 +221,16 @@ impl<'a> Monitor<'a> {
                 extras: Vec::new(),
             },
         }
+    }
+
+    /// The weight of the solution the search starts from (a local
+    /// search's start triangulation): the best before the first iteration,
+    /// from which stagnation counts. Not a trace row (the GA's initial
+    /// population, which is one, is [`Monitor::record_initial`]).
+    pub fn with_start_weight(mut self, weight: f64) -> Self {
+        debug_assert_eq!(self.iteration, 0);
+        self.best = weight;
+        self
     }
 
     fn push(&mut self, evaluations: u64, best: f64) -> f64 {
@@ -233,23 +253,49 @@ impl<'a> Monitor<'a> {
         self.push(evaluations, best);
     }
 
+    /// Inside an iteration, before the next evaluation (`evaluations` so
+    /// far, the best weight so far): the stop that cannot wait for the end
+    /// of the iteration, if any. The rules, in this order: evaluations,
+    /// target, time limit (the clock is read when `evaluations` is a
+    /// multiple of [`CLOCK_EVERY`]). The solver then ends the iteration with
+    /// it ([`Monitor::end_iteration`]).
+    #[inline]
+    pub fn before_evaluation(&self, evaluations: u64, best: f64) -> Option<StopReason> {
+        let b = &self.budget;
+        if b.evaluations.is_some_and(|e| evaluations >= e) {
+            return Some(StopReason::Evaluations);
+        }
+        if b.target_weight.is_some_and(|t| best <= t) {
+            return Some(StopReason::Target);
+        }
+        if evaluations.is_multiple_of(CLOCK_EVERY) {
+            if let Some(t) = b.time_limit {
+                if self.started.elapsed().as_secs_f64() >= t {
+                    return Some(StopReason::TimeLimit);
+                }
+            }
+        }
+        None
+    }
+
     /// Record the iteration just done (`evaluations` so far, the best
-    /// weight so far, whether the solver's own convergence test holds) and
-    /// decide whether the run stops here. The rules, in this order:
-    /// converged, target, stagnation, evaluations, time limit, iterations;
-    /// then the progress report (every `progress_every` iterations and
-    /// after the last), whose false return cancels the run.
+    /// weight so far, the stop the solver itself decided, if any: the GA's
+    /// convergence test, a local optimum, a stop met inside the iteration)
+    /// and decide whether the run stops here. The rules, in this order: the
+    /// solver's own stop, target, stagnation, evaluations, time limit,
+    /// iterations; then the progress report (every `progress_every`
+    /// iterations and after the last), whose false return cancels the run.
     pub fn end_iteration(
         &mut self,
         evaluations: u64,
         best: f64,
-        converged: bool,
+        own: Option<StopReason>,
     ) -> Option<StopReason> {
         self.iteration += 1;
         let seconds = self.push(evaluations, best);
         let b = &self.budget;
-        let mut stop = if converged {
-            Some(StopReason::Converged)
+        let mut stop = if own.is_some() {
+            own
         } else if b.target_weight.is_some_and(|t| self.best <= t) {
             Some(StopReason::Target)
         } else if b
@@ -261,7 +307,7 @@ impl<'a> Monitor<'a> {
             Some(StopReason::Evaluations)
         } else if b.time_limit.is_some_and(|t| seconds >= t) {
             Some(StopReason::TimeLimit)
-        } else if self.iteration >= b.iterations {
+        } else if b.iterations.is_some_and(|i| self.iteration >= i) {
             Some(StopReason::Iterations)
         } else {
             None
@@ -269,7 +315,7 @@ impl<'a> Monitor<'a> {
         if self.iteration.is_multiple_of(b.progress_every) || stop.is_some() {
             let go_on = (self.progress)(Status {
                 iteration: self.iteration,
-                iterations: b.iterations,
+                iterations: b.iterations.unwrap_or(0),
                 best: self.best,
             });
             if !go_on && stop.is_none() {
@@ -324,7 +370,7 @@ mod tests {
         /// An iteration budget alone, reporting every 10 iterations.
         fn iterations(iterations: usize) -> Self {
             Budget {
-                iterations,
+                iterations: Some(iterations),
                 evaluations: None,
                 time_limit: None,
                 target_weight: None,
@@ -348,7 +394,7 @@ mod tests {
         let mut m = Monitor::start(budget, &mut progress);
         let mut stop = None;
         for (i, &b) in bests.iter().enumerate() {
-            stop = m.end_iteration(10 * (i as u64 + 1), b, false);
+            stop = m.end_iteration(10 * (i as u64 + 1), b, None);
             if stop.is_some() {
                 break;
             }
@@ -413,9 +459,10 @@ mod tests {
         let mut go = |_: Status| true;
         let mut m = Monitor::start(Budget::iterations(3), &mut go);
         m.record_initial(4, 5.0);
-        assert_eq!(m.end_iteration(8, 6.0, false), None);
-        assert_eq!(m.end_iteration(12, 3.0, false), None);
-        assert_eq!(m.end_iteration(16, 3.0, true), Some(StopReason::Converged));
+        assert_eq!(m.end_iteration(8, 6.0, None), None);
+        assert_eq!(m.end_iteration(12, 3.0, None), None);
+        let converged = Some(StopReason::Converged);
+        assert_eq!(m.end_iteration(16, 3.0, converged), converged);
         assert_eq!(m.best_iteration(), 2);
         let extras = vec![("current", Column::F64(vec![5.0, 6.0, 3.0, 3.0]))];
         let out = m.finish(
@@ -432,5 +479,50 @@ mod tests {
         assert!(out.trace.seconds.windows(2).all(|w| w[0] <= w[1]));
         assert_eq!(out.iterations, 3);
         assert!(out.trace.extra("current").is_some());
+    }
+
+    #[test]
+    fn in_iteration_stops_start_weight_and_no_iteration_budget() {
+        let b = Budget {
+            iterations: None,
+            evaluations: Some(100),
+            target_weight: Some(2.0),
+            stagnation: Some(2),
+            ..Budget::iterations(1)
+        };
+        let mut totals = Vec::new();
+        let mut progress = |s: Status| {
+            totals.push(s.iterations);
+            true
+        };
+        let mut m = Monitor::start(b, &mut progress).with_start_weight(5.0);
+        assert_eq!(m.before_evaluation(99, 3.0), None);
+        assert_eq!(m.before_evaluation(100, 3.0), Some(StopReason::Evaluations));
+        assert_eq!(m.before_evaluation(10, 2.0), Some(StopReason::Target));
+        // No improvement on the start weight: stagnation counts from it.
+        assert_eq!(m.end_iteration(10, 5.0, None), None);
+        assert_eq!(m.end_iteration(20, 5.0, None), Some(StopReason::Stagnation));
+        assert_eq!(m.best_iteration(), 0);
+        // The solver's own stop comes first.
+        let own = Some(StopReason::LocalOptimum);
+        assert_eq!(m.end_iteration(100, 1.0, own), own);
+        drop(m);
+        assert_eq!(totals, vec![0, 0], "no iteration budget: 0 planned");
+        let mut go = |_: Status| true;
+        let t = Budget {
+            time_limit: Some(1e-9),
+            ..Budget::iterations(1)
+        };
+        let m = Monitor::start(t, &mut go);
+        std::thread::sleep(std::time::Duration::from_millis(1));
+        assert_eq!(
+            m.before_evaluation(CLOCK_EVERY + 1, 1.0),
+            None,
+            "clock not read"
+        );
+        assert_eq!(
+            m.before_evaluation(CLOCK_EVERY, 1.0),
+            Some(StopReason::TimeLimit)
+        );
     }
 }

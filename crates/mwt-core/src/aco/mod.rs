@@ -192,7 +192,7 @@ impl AcoInstance {
             colony.daemon_actions();
             colony.update_statistics();
             colony.update_trails();
-            if let Some(stop) = monitor.end_iteration(colony.evaluations, colony.best.weight, false)
+            if let Some(stop) = monitor.end_iteration(colony.evaluations, colony.best.weight, None)
             {
                 break stop;
             }

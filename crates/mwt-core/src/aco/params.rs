@@ -117,7 +117,7 @@ impl AcoParams {
     /// The stop rules and the progress period of a run.
     pub fn budget(&self) -> Budget {
         Budget {
-            iterations: self.cycles,
+            iterations: Some(self.cycles),
             evaluations: None,
             time_limit: self.time_limit,
             target_weight: self.target_weight,

@@ -17,12 +17,13 @@
 //! accepted, a descent by random sampling (K * L moves). Sideways moves
 //! (delta = 0) are accepted at any T > 0, since exp(0) = 1.
 
-use super::monitor::{Budget, FlipRun, Monitor, Progress, StopReason};
 use super::moves::FlipState;
-use super::start::Start;
+use super::params::AnnealingParams;
+use super::protocol::FlipMonitor;
 use crate::error::{MwtError, MwtResult};
 use crate::geometry::points::PointSet;
 use crate::geometry::weight::Weight;
+use crate::protocol::{Column, Outcome, Progress, StopReason, Value};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -32,81 +33,6 @@ pub const T0_SAMPLES: usize = 100;
 pub const T0_ATTEMPTS: usize = 20 * T0_SAMPLES;
 /// Most temperature steps a schedule may have (the trace has one point per step).
 pub const MAX_TEMPERATURE_STEPS: usize = 100_000;
-
-/// Parameters of simulated annealing.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AnnealingParams {
-    pub start: Start,
-    /// Initial temperature T_0 >= 0, in the run's weight unit. None: from `p0`.
-    pub t0: Option<f64>,
-    /// Initial acceptance probability of the mean uphill move, in (0, 1):
-    /// T_0 = -mean(delta > 0) / ln(p0) over [`T0_SAMPLES`] random legal
-    /// uphill flips of the start (Kirkpatrick's acceptance-ratio rule).
-    /// Used when `t0` is None.
-    pub p0: f64,
-    /// Cooling factor alpha in (0, 1): T_{k+1} = alpha T_k.
-    pub alpha: f64,
-    /// Moves per temperature, as a multiple of the number of interior edges (> 0).
-    pub sweeps: f64,
-    /// The schedule ends before the first temperature below
-    /// `t_final_ratio * T_0`, in (0, 1).
-    pub t_final_ratio: f64,
-    /// Optional stop: this many temperature steps (>= 1) without a new best.
-    pub stagnation: Option<usize>,
-    pub budget: Budget,
-}
-
-impl Default for AnnealingParams {
-    fn default() -> Self {
-        AnnealingParams {
-            start: Start::Random,
-            t0: None,
-            p0: 0.5,
-            alpha: 0.95,
-            sweeps: 1.0,
-            t_final_ratio: 1e-3,
-            stagnation: None,
-            budget: Budget::default(),
-        }
-    }
-}
-
-impl AnnealingParams {
-    pub fn validate(&self) -> MwtResult<()> {
-        if let Some(t) = self.t0 {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(MwtError::param(
-                    "t0",
-                    format!("must be a finite number >= 0, got {t}"),
-                ));
-            }
-        }
-        let open_unit = |name: &str, v: f64| {
-            if v > 0.0 && v < 1.0 {
-                Ok(())
-            } else {
-                Err(MwtError::param(name, format!("must be in (0, 1), got {v}")))
-            }
-        };
-        open_unit("p0", self.p0)?;
-        open_unit("alpha", self.alpha)?;
-        open_unit("t_final_ratio", self.t_final_ratio)?;
-        if !(self.sweeps.is_finite() && self.sweeps > 0.0) {
-            return Err(MwtError::param(
-                "sweeps",
-                format!("must be a finite number > 0, got {}", self.sweeps),
-            ));
-        }
-        if self.stagnation == Some(0) {
-            return Err(MwtError::param(
-                "stagnation",
-                "must be >= 1 temperature step, got 0",
-            ));
-        }
-        self.budget.validate()?;
-        Schedule::steps(self.alpha, self.t_final_ratio).map(|_| ())
-    }
-}
 
 /// The geometric cooling schedule T_k = alpha^k T_0, k = 0..steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -194,41 +120,28 @@ pub fn initial_temperature(st: &mut FlipState, p0: f64, attempts: usize, rng: &m
     }
 }
 
-/// The outcome of one SA run: the shared result and SA's own counters.
-#[derive(Debug, Clone)]
-pub struct AnnealingRun {
-    pub run: FlipRun,
-    /// The initial temperature used.
-    pub t0: f64,
-    /// Temperature steps the schedule has (K).
-    pub temperature_steps: usize,
-    /// Moves per temperature step (L).
-    pub moves_per_temperature: u64,
-    /// Legal moves accepted that did not lower the weight.
-    pub accepted_uphill: u64,
-    /// Legal moves the Metropolis criterion refused.
-    pub rejected: u64,
-    /// Moves drawn whose quadrilateral is not strictly convex.
-    pub illegal: u64,
-}
-
 /// One SA run on `ps` under weight `w`, every random draw from one Pcg64
-/// seeded with `seed` (random start, T_0 samples, moves, acceptance).
-/// `progress` is called after every `budget.progress_every` temperature
-/// steps and after the last; false stops the run (reason `Cancelled`).
+/// seeded with `seed` (random start, T_0 samples, moves, acceptance). One
+/// iteration of the protocol is one temperature step; `progress` is called
+/// after every `progress_every` steps and after the last (false: stop,
+/// `Cancelled`). The trace has SA's own series `current` and
+/// `temperature`; the info its counters (`t0`, `temperature_steps`,
+/// `moves_per_temperature`, `accepted_uphill`: legal moves accepted that
+/// did not lower the weight, `rejected`: legal moves Metropolis refused,
+/// `illegal`: moves drawn whose quadrilateral is not strictly convex).
 pub fn simulated_annealing(
     ps: &PointSet,
     w: Weight,
     seed: u64,
     p: &AnnealingParams,
-    progress: &mut dyn FnMut(Progress) -> bool,
-) -> MwtResult<AnnealingRun> {
+    progress: Progress,
+) -> MwtResult<Outcome> {
     p.validate()?;
+    Schedule::steps(p.alpha, p.t_final_ratio)?;
     p.start.check_size(ps.len())?;
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut st = FlipState::new(ps.points(), w, p.start.mesh(ps, &mut rng)?);
-    let start_weight = st.current();
-    let attempts = match p.budget.max_evaluations {
+    let attempts = match p.max_evaluations {
         Some(max) => T0_ATTEMPTS.min(usize::try_from(max).unwrap_or(usize::MAX)),
         None => T0_ATTEMPTS,
     };
@@ -239,7 +152,8 @@ pub fn simulated_annealing(
     let schedule = Schedule::new(t0, p.alpha, p.t_final_ratio)?;
     let m = st.num_interior() as u32;
     let moves = ((p.sweeps * f64::from(m)).ceil() as u64).max(1);
-    let mut mon = Monitor::new(&p.budget, schedule.steps, &st, progress);
+    let mut mon = FlipMonitor::start(p.budget(schedule.steps), progress, &st);
+    let mut temperatures = Vec::with_capacity(schedule.steps);
     let (mut accepted_uphill, mut rejected, mut legal) = (0u64, 0u64, 0u64);
     let evaluations_before = st.evaluations;
     let mut stop = StopReason::Iterations;
@@ -263,15 +177,11 @@ pub fn simulated_annealing(
                 }
             }
         }
-        mon.record(&st, Some(temp));
-        if now.is_none() && k + 1 == schedule.steps {
-            now = Some(StopReason::Iterations);
-        }
-        if now.is_none()
-            && p.stagnation
-                .is_some_and(|s| mon.iterations_without_improvement() >= s)
-        {
-            now = Some(StopReason::Stagnation);
+        temperatures.push(temp);
+        // The schedule's end is SA's own stop: it comes before the budget's
+        // rules when both hold at the last step.
+        if k + 1 == schedule.steps {
+            now = now.or(Some(StopReason::Iterations));
         }
         if let Some(s) = mon.end_iteration(&st, now) {
             stop = s;
@@ -279,25 +189,28 @@ pub fn simulated_annealing(
         }
     }
     let illegal = st.evaluations - evaluations_before - legal;
-    Ok(AnnealingRun {
-        run: FlipRun::finish(&st, mon, start_weight, stop),
-        t0,
-        temperature_steps: schedule.steps,
-        moves_per_temperature: moves,
-        accepted_uphill,
-        rejected,
-        illegal,
-    })
+    let info = vec![
+        ("t0", Value::F64(t0)),
+        ("temperature_steps", Value::U64(schedule.steps as u64)),
+        ("moves_per_temperature", Value::U64(moves)),
+        ("accepted_uphill", Value::U64(accepted_uphill)),
+        ("rejected", Value::U64(rejected)),
+        ("illegal", Value::U64(illegal)),
+    ];
+    let extras = vec![("temperature", Column::F64(temperatures))];
+    Ok(mon.finish(&st, stop, extras, info))
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::protocol::read::{count, figure, series};
+    use super::super::start::Start;
     use super::*;
     use crate::geometry::weight::total_weight;
     use crate::test_support::{lattice, uniform};
     use crate::triangulation::mesh::Mesh;
 
-    fn run(ps: &PointSet, w: Weight, seed: u64, p: &AnnealingParams) -> AnnealingRun {
+    fn run(ps: &PointSet, w: Weight, seed: u64, p: &AnnealingParams) -> Outcome {
         simulated_annealing(ps, w, seed, p, &mut |_| true).unwrap()
     }
 
@@ -382,14 +295,14 @@ mod tests {
             ..Default::default()
         };
         let r = run(&ps, Weight::Euclidean, 1, &p);
-        assert_eq!((r.t0, r.accepted_uphill), (0.0, 0));
-        let t = &r.run.trace;
-        assert!(t.current.windows(2).all(|x| x[1] <= x[0]));
-        assert_eq!(t.current, t.best);
-        assert!(t.temperature.iter().all(|&x| x == 0.0));
-        assert!(r.run.weight < r.run.start_weight);
-        assert_eq!(r.run.stop_reason, StopReason::Iterations);
-        assert_eq!(r.run.iterations, r.temperature_steps);
+        assert_eq!((figure(&r, "t0"), count(&r, "accepted_uphill")), (0.0, 0));
+        let current = series(&r, "current");
+        assert!(current.windows(2).all(|x| x[1] <= x[0]));
+        assert_eq!(current, r.trace.best);
+        assert!(series(&r, "temperature").iter().all(|&x| x == 0.0));
+        assert!(r.weight < figure(&r, "start_weight"));
+        assert_eq!(r.stop_reason, StopReason::Iterations);
+        assert_eq!(r.iterations as u64, count(&r, "temperature_steps"));
     }
 
     #[test]
@@ -404,44 +317,36 @@ mod tests {
                     alpha: 0.8,
                     ..Default::default()
                 };
-                let a = run(&ps, w, 7, &p);
-                let b = run(&ps, w, 7, &p);
-                assert_eq!(a.run.edges, b.run.edges);
-                let (ta, tb) = (&a.run.trace, &b.run.trace);
-                assert_eq!((&ta.best, &ta.current), (&tb.best, &tb.current));
-                assert_eq!(
-                    (&ta.evaluations, &ta.temperature),
-                    (&tb.evaluations, &tb.temperature)
-                );
-                let r = &a.run;
+                let r = run(&ps, w, 7, &p);
+                assert_eq!(r.trace.timeless(), run(&ps, w, 7, &p).trace.timeless());
+                assert_eq!(r.edges, run(&ps, w, 7, &p).edges);
                 Mesh::from_edges(&ps, &r.edges)
                     .unwrap()
                     .sanity_check(&ps)
                     .unwrap();
                 assert_eq!(total_weight(ps.points(), &r.edges, w), r.weight);
-                assert!(r.weight <= r.start_weight);
+                assert!(r.weight <= figure(&r, "start_weight"));
                 // A lattice start may have sideways flips only (T_0 = 0).
-                assert!(a.t0 > 0.0 || (ps.len() == 36 && a.t0 == 0.0));
-                assert_eq!(r.iterations, a.temperature_steps);
-                assert_eq!(r.trace.temperature.len(), r.iterations);
+                let t0 = figure(&r, "t0");
+                assert!(t0 > 0.0 || (ps.len() == 36 && t0 == 0.0));
+                let steps = count(&r, "temperature_steps");
+                assert_eq!(r.iterations as u64, steps);
+                assert_eq!(series(&r, "temperature").len(), r.iterations);
                 // Every move drawn is illegal, rejected or made.
-                let moves = a.moves_per_temperature * a.temperature_steps as u64;
-                assert_eq!(a.illegal + a.rejected + r.flips, moves);
+                let moves = count(&r, "moves_per_temperature") * steps;
+                let made = count(&r, "illegal") + count(&r, "rejected") + count(&r, "flips");
+                assert_eq!(made, moves);
                 assert!(r.evaluations >= moves + T0_SAMPLES as u64);
                 assert!(r.trace.best.windows(2).all(|x| x[1] <= x[0]));
-                assert!(r
-                    .trace
-                    .best
-                    .iter()
-                    .zip(&r.trace.current)
-                    .all(|(b, c)| b <= c));
+                let current = series(&r, "current");
+                assert!(r.trace.best.iter().zip(current).all(|(b, c)| b <= c));
             }
         }
         let ps = uniform(60, 5);
         let p = AnnealingParams::default();
         assert_ne!(
-            run(&ps, Weight::Euclidean, 1, &p).run.trace.current,
-            run(&ps, Weight::Euclidean, 2, &p).run.trace.current
+            series(&run(&ps, Weight::Euclidean, 1, &p), "current"),
+            series(&run(&ps, Weight::Euclidean, 2, &p), "current")
         );
     }
 
@@ -455,15 +360,12 @@ mod tests {
             0,
             &AnnealingParams {
                 t0: Some(1.0),
-                budget: Budget {
-                    max_evaluations: Some(1000),
-                    ..Budget::default()
-                },
+                max_evaluations: Some(1000),
                 ..d()
             },
         );
         assert_eq!(
-            (r.run.stop_reason, r.run.evaluations),
+            (r.stop_reason, r.evaluations),
             (StopReason::Evaluations, 1000)
         );
         let r = run(
@@ -477,7 +379,7 @@ mod tests {
                 ..d()
             },
         );
-        assert_eq!(r.run.stop_reason, StopReason::Stagnation);
+        assert_eq!(r.stop_reason, StopReason::Stagnation);
         let mut seen = Vec::new();
         let r = simulated_annealing(&ps, Weight::Euclidean, 0, &d(), &mut |p| {
             seen.push(p.iteration);
@@ -486,10 +388,7 @@ mod tests {
         })
         .unwrap();
         assert_eq!(seen, vec![1, 2, 3, 4]);
-        assert_eq!(
-            (r.run.stop_reason, r.run.iterations),
-            (StopReason::Cancelled, 4)
-        );
+        assert_eq!((r.stop_reason, r.iterations), (StopReason::Cancelled, 4));
         let bad = AnnealingParams { p0: 1.0, ..d() };
         assert!(simulated_annealing(&ps, Weight::Euclidean, 0, &bad, &mut |_| true).is_err());
     }

@@ -20,87 +20,47 @@
 //! steps of at least m evaluations, so every variant's trace has one point
 //! per m evaluations, about.
 
-use super::monitor::{Budget, FlipRun, Monitor, Progress, StopReason};
 use super::moves::{FlipState, Move};
-use super::start::Start;
-use crate::error::{MwtError, MwtResult};
+use super::params::{HillClimbingParams, Variant};
+use super::protocol::FlipMonitor;
+use crate::error::MwtResult;
 use crate::geometry::points::PointSet;
 use crate::geometry::weight::Weight;
+use crate::protocol::{Outcome, Progress, StopReason};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-/// The pivot rule: which improving flip to make.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variant {
-    First,
-    Best,
-    Random,
-}
-
-impl Variant {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "first" => Ok(Variant::First),
-            "best" => Ok(Variant::Best),
-            "random" => Ok(Variant::Random),
-            _ => Err(MwtError::param(
-                "variant",
-                format!("unknown variant '{s}'; choose 'first', 'best' or 'random'"),
-            )),
-        }
-    }
-}
-
-/// Parameters of hill climbing.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HillClimbingParams {
-    pub start: Start,
-    pub variant: Variant,
-    pub budget: Budget,
-}
-
-impl Default for HillClimbingParams {
-    fn default() -> Self {
-        HillClimbingParams {
-            start: Start::Delaunay,
-            variant: Variant::First,
-            budget: Budget::default(),
-        }
-    }
-}
-
 /// One hill-climbing run on `ps` under weight `w`. The RNG (seeded once
 /// from `seed`) draws the random start, the scan orders of `first` and the
-/// choices of `random`. `progress` is called after every
-/// `budget.progress_every` iterations and after the last; false stops the
-/// run (reason `Cancelled`).
+/// choices of `random`. `progress` is called after every `progress_every`
+/// iterations and after the last, with 0 iterations planned (the run ends
+/// at a local optimum); false stops the run (reason `Cancelled`). The trace
+/// has the series `current` (equal to `best`: no move goes uphill).
 pub fn hill_climbing(
     ps: &PointSet,
     w: Weight,
     seed: u64,
     p: &HillClimbingParams,
-    progress: &mut dyn FnMut(Progress) -> bool,
-) -> MwtResult<FlipRun> {
-    p.budget.validate()?;
+    progress: Progress,
+) -> MwtResult<Outcome> {
     p.start.check_size(ps.len())?;
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut st = FlipState::new(ps.points(), w, p.start.mesh(ps, &mut rng)?);
-    let start_weight = st.current();
-    let mut mon = Monitor::new(&p.budget, 0, &st, progress);
+    let mut mon = FlipMonitor::start(p.budget(), progress, &st);
     let m = st.num_interior();
     let stop = match p.variant {
         Variant::First => first_improvement(&mut st, &mut mon, &mut rng),
         Variant::Best => descend(&mut st, &mut mon, &mut SteepestQueue::new(m), &mut rng),
         Variant::Random => descend(&mut st, &mut mon, &mut RandomChoice::new(m), &mut rng),
     };
-    Ok(FlipRun::finish(&st, mon, start_weight, stop))
+    Ok(mon.finish(&st, stop, Vec::new(), Vec::new()))
 }
 
 /// Passes in a random order, each improving flip made when met.
-fn first_improvement(st: &mut FlipState, mon: &mut Monitor, rng: &mut Pcg64) -> StopReason {
+fn first_improvement(st: &mut FlipState, mon: &mut FlipMonitor, rng: &mut Pcg64) -> StopReason {
     let mut order: Vec<u32> = (0..st.num_interior() as u32).collect();
     loop {
         order.shuffle(rng);
@@ -119,7 +79,6 @@ fn first_improvement(st: &mut FlipState, mon: &mut Monitor, rng: &mut Pcg64) -> 
         if stop.is_none() && !improved {
             stop = Some(StopReason::LocalOptimum);
         }
-        mon.record(st, None);
         if let Some(s) = mon.end_iteration(st, stop) {
             return s;
         }
@@ -222,7 +181,7 @@ impl ImprovingMoves for RandomChoice {
 /// the (at most five) edges of the flipped quadrilateral.
 fn descend(
     st: &mut FlipState,
-    mon: &mut Monitor,
+    mon: &mut FlipMonitor,
     set: &mut impl ImprovingMoves,
     rng: &mut Pcg64,
 ) -> StopReason {
@@ -231,7 +190,6 @@ fn descend(
     let mut block_start = 0u64;
     for i in 0..m {
         if let Some(s) = mon.before_evaluation(st) {
-            mon.record(st, None);
             return mon.end_iteration(st, Some(s)).unwrap_or(s);
         }
         set.update(i, st.improving(i));
@@ -240,7 +198,6 @@ fn descend(
         let mv = set.pick(rng);
         let stop = mv.is_none().then_some(StopReason::LocalOptimum);
         if stop.is_some() || st.evaluations - block_start >= block {
-            mon.record(st, None);
             if let Some(s) = mon.end_iteration(st, stop) {
                 return s;
             }
@@ -258,7 +215,6 @@ fn descend(
         }
         for &j in &around[..k] {
             if let Some(s) = mon.before_evaluation(st) {
-                mon.record(st, None);
                 return mon.end_iteration(st, Some(s)).unwrap_or(s);
             }
             set.update(j, st.improving(j));
@@ -268,13 +224,15 @@ fn descend(
 
 #[cfg(test)]
 mod tests {
+    use super::super::protocol::read::{count, figure, series};
+    use super::super::start::Start;
     use super::*;
     use crate::geometry::weight::total_weight;
     use crate::test_support::{lattice, uniform};
     use crate::triangulation::flips::is_locally_minimal;
     use crate::triangulation::mesh::Mesh;
 
-    fn run(ps: &PointSet, w: Weight, seed: u64, p: &HillClimbingParams) -> FlipRun {
+    fn run(ps: &PointSet, w: Weight, seed: u64, p: &HillClimbingParams) -> Outcome {
         hill_climbing(ps, w, seed, p, &mut |_| true).unwrap()
     }
 
@@ -300,15 +258,15 @@ mod tests {
                             "{variant:?} {start:?}"
                         );
                         assert_eq!(total_weight(ps.points(), &r.edges, w), r.weight);
-                        assert!(r.weight <= r.start_weight);
+                        assert!(r.weight <= figure(&r, "start_weight"));
                         let t = &r.trace;
                         assert_eq!(t.iteration.len(), r.iterations);
-                        assert!(t.temperature.is_empty());
+                        assert!(t.extra("temperature").is_none());
                         assert_eq!(*t.evaluations.last().unwrap(), r.evaluations);
                         assert!((t.best.last().unwrap() - r.weight).abs() <= 1e-12 * r.weight);
                         assert!(t.best.windows(2).all(|x| x[1] <= x[0]));
                         // Hill climbing never goes uphill: current = best.
-                        assert_eq!(t.best, t.current);
+                        assert_eq!(t.best, series(&r, "current"));
                     }
                 }
             }
@@ -322,7 +280,7 @@ mod tests {
         let p = HillClimbingParams {
             start: Start::Random,
             variant: Variant::Best,
-            budget: Budget::default(),
+            ..Default::default()
         };
         // Reference: the start, its best single flip, by brute force.
         let mut rng = Pcg64::seed_from_u64(9);
@@ -341,17 +299,14 @@ mod tests {
             w,
             9,
             &HillClimbingParams {
-                budget: Budget {
-                    max_evaluations: Some(u64::from(m) + 1),
-                    ..Budget::default()
-                },
+                max_evaluations: Some(u64::from(m) + 1),
                 ..p.clone()
             },
         );
         assert_eq!(one_step.stop_reason, StopReason::Evaluations);
-        assert_eq!(one_step.flips, 1);
-        let lowered = one_step.start_weight - one_step.weight;
-        assert!((lowered - best_gain).abs() <= 1e-9 * one_step.start_weight);
+        assert_eq!(count(&one_step, "flips"), 1);
+        let lowered = figure(&one_step, "start_weight") - one_step.weight;
+        assert!((lowered - best_gain).abs() <= 1e-9 * figure(&one_step, "start_weight"));
         assert!(full.weight <= one_step.weight);
     }
 
@@ -381,18 +336,14 @@ mod tests {
             start: Start::Random,
             ..Default::default()
         };
-        let with = |budget: Budget| HillClimbingParams {
-            budget,
-            ..base.clone()
-        };
         let r = run(
             &ps,
             Weight::Euclidean,
             1,
-            &with(Budget {
+            &HillClimbingParams {
                 max_evaluations: Some(300),
-                ..Budget::default()
-            }),
+                ..base.clone()
+            },
         );
         assert_eq!(
             (r.stop_reason, r.evaluations),
@@ -403,16 +354,16 @@ mod tests {
             &ps,
             Weight::Euclidean,
             1,
-            &with(Budget {
+            &HillClimbingParams {
                 target_weight: Some(f64::MAX),
-                ..Budget::default()
-            }),
+                ..base.clone()
+            },
         );
         assert_eq!((r.stop_reason, r.evaluations), (StopReason::Target, 0));
         let mut calls = 0;
         let r = hill_climbing(&ps, Weight::Euclidean, 1, &base, &mut |p| {
             calls += 1;
-            assert_eq!(p.iteration, calls);
+            assert_eq!((p.iteration, p.iterations), (calls, 0));
             calls < 2
         })
         .unwrap();
@@ -430,7 +381,7 @@ mod tests {
             };
             let r = run(&ps, Weight::Euclidean, 0, &p);
             assert_eq!(
-                (r.stop_reason, r.flips, r.iterations),
+                (r.stop_reason, count(&r, "flips"), r.iterations),
                 (StopReason::LocalOptimum, 0, 1)
             );
         }

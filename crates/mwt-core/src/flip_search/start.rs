@@ -30,18 +30,13 @@ pub enum Start {
     Random,
 }
 
+choices!(Start, "start", {
+    "delaunay" => Start::Delaunay,
+    "greedy" => Start::Greedy,
+    "random" => Start::Random,
+});
+
 impl Start {
-    pub fn parse(s: &str) -> MwtResult<Self> {
-        match s {
-            "delaunay" => Ok(Start::Delaunay),
-            "greedy" => Ok(Start::Greedy),
-            "random" => Ok(Start::Random),
-            _ => Err(MwtError::param(
-                "start",
-                format!("unknown start '{s}'; choose 'delaunay', 'greedy' or 'random'"),
-            )),
-        }
-    }
     pub fn name(self) -> &'static str {
         match self {
             Start::Delaunay => "delaunay",
@@ -85,13 +80,13 @@ mod tests {
     fn every_start_is_a_triangulation() {
         for ps in [uniform(70, 1), lattice(6)] {
             for s in ["delaunay", "greedy", "random"] {
-                let start = Start::parse(s).unwrap();
+                let start: Start = s.parse().unwrap();
                 assert_eq!(start.name(), s);
                 let m = start.mesh(&ps, &mut Pcg64::seed_from_u64(2)).unwrap();
                 m.sanity_check(&ps).unwrap();
             }
         }
-        assert!(Start::parse("lmt").is_err());
+        assert!("lmt".parse::<Start>().is_err());
         assert!(Start::Random.check_size(RANDOM_START_MAX_N + 1).is_err());
         assert!(Start::Delaunay.check_size(RANDOM_START_MAX_N + 1).is_ok());
     }

@@ -31,7 +31,7 @@ pub mod selection;
 use crate::error::MwtResult;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::Weight;
-use crate::protocol::{Column, Monitor, Outcome, Progress, Value};
+use crate::protocol::{Column, Monitor, Outcome, Progress, StopReason, Value};
 use crate::triangulation::flips::LocalSearch;
 use crate::triangulation::flips::{flip_descent_mesh, FlipScratch};
 use crate::triangulation::mesh::Mesh;
@@ -428,7 +428,11 @@ pub fn run_observed(
         ga.elitist_selection();
         let best = series.record(ga.pop.members(), counts.crossovers, counts.mutations);
         observe(monitor.iterations() + 1, ga.pop.members(), &inst);
-        if let Some(stop) = monitor.end_iteration(ga.evaluations, best, ga.converged()) {
+        if let Some(stop) = monitor.end_iteration(
+            ga.evaluations,
+            best,
+            ga.converged().then_some(StopReason::Converged),
+        ) {
             break stop;
         }
     };

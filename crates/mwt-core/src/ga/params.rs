@@ -114,7 +114,7 @@ impl GaParams {
     /// test of §2.6.2, `eps`, is the GA's own).
     pub fn budget(&self) -> Budget {
         Budget {
-            iterations: self.generations,
+            iterations: Some(self.generations),
             evaluations: None,
             time_limit: self.time_limit,
             target_weight: self.target_weight,

@@ -9,6 +9,7 @@ the cooling schedule are unit-tested in Rust
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -342,14 +343,17 @@ def test_core_checks_too_and_refuses_what_cannot_finish() -> None:
     pts = uniform(10, 0)
     with pytest.raises(ValueError, match="alpha.*temperature steps"):
         mwt.solve(pts, "sa", seed=0, alpha=0.999999, t_final_ratio=1e-9)
-    base = dict(t0=None, p0=0.5, alpha=0.9, sweeps=1.0, t_final_ratio=1e-3, stagnation=None)
-    none = dict(max_evaluations=None, time_limit=None, target_weight=None)
+    # The binding takes the resolved parameter dict, as the facade passes it.
+    sa = dataclasses.asdict(SaParams())
+    hc = dataclasses.asdict(HcParams(start="random"))
     with pytest.raises(ValueError, match="p0"):
-        _core.sa_solve(pts, "euclidean", 0, start="random", **{**base, "p0": 2.0}, **none)
+        _core.sa_solve(pts, "euclidean", 0, {**sa, "p0": 2.0})
     with pytest.raises(ValueError, match="start 'random'.*n <= 20000"):
-        _core.hc_solve(uniform(20_001, 0), "euclidean", 0, start="random", variant="first", **none)
+        _core.hc_solve(uniform(20_001, 0), "euclidean", 0, hc)
     with pytest.raises(ValueError, match="weight"):
-        _core.hc_solve(pts, "manhattan", 0, start="delaunay", variant="first", **none)
+        _core.hc_solve(pts, "manhattan", 0, hc)
+    with pytest.raises(ValueError, match="parameter 'variant' was not passed"):
+        _core.hc_solve(pts, "euclidean", 0, {k: v for k, v in hc.items() if k != "variant"})
     with pytest.raises(ValueError, match="seed"):
         mwt.solve(pts, "hc", seed=-1)
     # The parameter objects derive from the declarations, defaults included.

@@ -15,7 +15,14 @@ import mwt
 from mwt.solvers.protocol import STOP_REASONS, TRACE_SERIES, SolverInterrupted
 
 PTS = np.random.default_rng(3).uniform(0, 1000, size=(30, 2))
-LONG = {"aco": {"ants": 4, "cycles": 10**7}, "ga": {"popsize": 8, "generations": 10**8}}
+#: Runs far longer than the tests wait, and their iteration budgets.
+LONG = {
+    "aco": {"ants": 4, "cycles": 10**7},
+    "ga": {"popsize": 8, "generations": 10**8},
+    # 92,099 temperature steps of 10 sweeps each, a report every 10 steps.
+    "sa": {"alpha": 0.9999, "t_final_ratio": 1e-4, "sweeps": 10.0, "progress_every": 10},
+}
+ITERATIONS = {"aco": 10**7, "ga": 10**8, "sa": 92_099}
 
 
 @pytest.mark.parametrize("solver", sorted(LONG))
@@ -46,6 +53,6 @@ def test_ctrl_c_stops_at_the_next_report_and_keeps_the_best(solver: str) -> None
     assert isinstance(caught.value, SolverInterrupted)
     r = caught.value.result
     assert r.valid and r.info["stop_reason"] == "cancelled"
-    assert 0 < r.info["iterations"] < LONG[solver].get("cycles", LONG[solver].get("generations"))
+    assert 0 < r.info["iterations"] < ITERATIONS[solver]
     assert r.info["iterations"] % 10 == 0
     assert len(r.trace["best"]) in (r.info["iterations"], r.info["iterations"] + 1)

@@ -5,7 +5,6 @@ the first-, best- and random-improvement pivot rules (Rust core,
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -32,9 +31,10 @@ PARAMS = (
 def run_hc(
     pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
 ) -> dict[str, Any]:
-    """The solver core registered as ``"hc"``."""
+    """The solver core registered as ``"hc"``. ``vars(p)``, the fields as a dict (the
+    binding reads a copy), costs far less than ``dataclasses.asdict`` on short runs."""
     with progress_callback(progress, desc="hc", unit="it") as callback:
-        return _core.hc_solve(pts, weight, int(seed or 0), dataclasses.asdict(p), progress=callback)
+        return _core.hc_solve(pts, weight, int(seed or 0), vars(p), progress=callback)
 
 
 SPEC = register(

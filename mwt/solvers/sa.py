@@ -5,7 +5,6 @@ docs/local_search.md for the algorithm, the parameters and measured figures.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -81,9 +80,10 @@ PARAMS = (
 def run_sa(
     pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
 ) -> dict[str, Any]:
-    """The solver core registered as ``"sa"``."""
+    """The solver core registered as ``"sa"``. ``vars(p)``, the fields as a dict (the
+    binding reads a copy), costs far less than ``dataclasses.asdict`` on short runs."""
     with progress_callback(progress, desc="sa", unit="T") as callback:
-        return _core.sa_solve(pts, weight, int(seed or 0), dataclasses.asdict(p), progress=callback)
+        return _core.sa_solve(pts, weight, int(seed or 0), vars(p), progress=callback)
 
 
 SPEC = register(

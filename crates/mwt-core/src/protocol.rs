@@ -193,6 +193,8 @@ pub const CLOCK_EVERY: u64 = 256;
 /// trace series of one run.
 pub struct Monitor<'a> {
     budget: Budget,
+    /// The budget has a stop that [`Monitor::before_evaluation`] checks.
+    stops_within: bool,
     started: Instant,
     progress: Progress<'a>,
     iteration: usize,
@@ -208,6 +210,9 @@ impl<'a> Monitor<'a> {
         let rows = budget.iterations.unwrap_or(0).min(1 << 16) + 1;
         Monitor {
             budget,
+            stops_within: budget.evaluations.is_some()
+                || budget.target_weight.is_some()
+                || budget.time_limit.is_some(),
             started: Instant::now(),
             progress,
             iteration: 0,
@@ -261,6 +266,9 @@ impl<'a> Monitor<'a> {
     /// it ([`Monitor::end_iteration`]).
     #[inline]
     pub fn before_evaluation(&self, evaluations: u64, best: f64) -> Option<StopReason> {
+        if !self.stops_within {
+            return None;
+        }
         let b = &self.budget;
         if b.evaluations.is_some_and(|e| evaluations >= e) {
             return Some(StopReason::Evaluations);

@@ -1,15 +1,13 @@
 //! Binding of the flip searches (mwt_core::flip_search): simulated
 //! annealing and hill climbing. Each reads the core's parameter struct from
-//! the facade's dict, runs the core with the GIL released (progress and
-//! Ctrl-C: `crate::protocol`) and returns the protocol's dict.
+//! the facade's dict and runs the core with the GIL released, returning the
+//! protocol's dict (`crate::protocol::solve`: progress, Ctrl-C, the result).
 
-use crate::convert::{points_from_array, to_py_err};
 use crate::params::Params;
-use crate::protocol::{outcome_dict, run_observed};
+use crate::protocol::solve;
 use mwt_core::flip_search::{
     hill_climbing, simulated_annealing, AnnealingParams, HillClimbingParams,
 };
-use mwt_core::Weight;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -62,13 +60,15 @@ pub fn sa_solve<'py>(
     params: &Bound<'py, PyDict>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ps = points_from_array(&points)?;
-    let w = Weight::parse(weight).map_err(to_py_err)?;
-    let params = sa_params(params)?;
-    let (outcome, interrupted) = run_observed(py, progress, |report| {
-        simulated_annealing(&ps, w, seed, &params, report)
-    })?;
-    outcome_dict(py, outcome.map_err(to_py_err)?, interrupted)
+    solve(
+        py,
+        &points,
+        weight,
+        params,
+        sa_params,
+        progress,
+        |ps, w, p, report| simulated_annealing(ps, w, seed, p, report),
+    )
 }
 
 /// Hill climbing with the resolved parameters `params` (a dict by the names
@@ -83,11 +83,13 @@ pub fn hc_solve<'py>(
     params: &Bound<'py, PyDict>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ps = points_from_array(&points)?;
-    let w = Weight::parse(weight).map_err(to_py_err)?;
-    let params = hc_params(params)?;
-    let (outcome, interrupted) = run_observed(py, progress, |report| {
-        hill_climbing(&ps, w, seed, &params, report)
-    })?;
-    outcome_dict(py, outcome.map_err(to_py_err)?, interrupted)
+    solve(
+        py,
+        &points,
+        weight,
+        params,
+        hc_params,
+        progress,
+        |ps, w, p, report| hill_climbing(ps, w, seed, p, report),
+    )
 }

@@ -2,11 +2,9 @@
 //! with the GIL released (progress and Ctrl-C: `crate::protocol`), converts
 //! the result.
 
-use crate::convert::{points_from_array, to_py_err};
 use crate::params::Params;
-use crate::protocol::{outcome_dict, run_observed};
+use crate::protocol::solve;
 use mwt_core::ga::params::GaParams;
-use mwt_core::Weight;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -52,11 +50,13 @@ pub fn ga_solve<'py>(
     params: &Bound<'py, PyDict>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ps = points_from_array(&points)?;
-    let w = Weight::parse(weight).map_err(to_py_err)?;
-    let params = ga_params(params)?;
-    let (outcome, interrupted) = run_observed(py, progress, |report| {
-        mwt_core::ga::run(&ps, w, seed, &params, report)
-    })?;
-    outcome_dict(py, outcome.map_err(to_py_err)?, interrupted)
+    solve(
+        py,
+        &points,
+        weight,
+        params,
+        ga_params,
+        progress,
+        |ps, w, p, report| mwt_core::ga::run(ps, w, seed, p, report),
+    )
 }

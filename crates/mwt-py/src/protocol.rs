@@ -1,10 +1,12 @@
 //! The binding side of the solver protocol (`mwt_core::protocol`), shared by
-//! every iterative solver: the one progress callback and the one conversion
-//! of an `Outcome` into the dict `mwt.solvers` builds its `Result` from.
+//! every iterative solver: the one progress callback, the one conversion
+//! of an `Outcome` into the dict `mwt.solvers` builds its `Result` from, and
+//! the body of a `<solver>_solve(points, weight, seed, params, progress)`.
 
-use crate::convert::edges_to_array;
-use mwt_core::protocol::{Column, Outcome, Status, Value};
-use numpy::IntoPyArray;
+use crate::convert::{edges_to_array, points_from_array, to_py_err};
+use mwt_core::protocol::{Column, Outcome, Progress, Status, Value};
+use mwt_core::{MwtResult, PointSet, Weight};
+use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -96,4 +98,24 @@ pub fn outcome_dict<'py>(
     d.set_item("info", info)?;
     d.set_item("interrupted", interrupted)?;
     Ok(d)
+}
+
+/// A `<solver>_solve(points, weight, seed, params, progress)` binding: the
+/// points and the weight converted, the core's parameter struct `read` from
+/// the facade's dict, `run` with the GIL released under [`run_observed`],
+/// the protocol's dict ([`outcome_dict`]).
+pub fn solve<'py, P: Sync>(
+    py: Python<'py>,
+    points: &PyReadonlyArray2<'py, f64>,
+    weight: &str,
+    params: &Bound<'py, PyDict>,
+    read: fn(&Bound<'py, PyDict>) -> PyResult<P>,
+    progress: Option<Py<PyAny>>,
+    run: impl FnOnce(&PointSet, Weight, &P, Progress) -> MwtResult<Outcome> + Send,
+) -> PyResult<Bound<'py, PyDict>> {
+    let ps = points_from_array(points)?;
+    let w = Weight::parse(weight).map_err(to_py_err)?;
+    let params = read(params)?;
+    let (outcome, interrupted) = run_observed(py, progress, |report| run(&ps, w, &params, report))?;
+    outcome_dict(py, outcome.map_err(to_py_err)?, interrupted)
 }

@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from mwt import _core
-from mwt.solvers.local_search import BUDGET, budget_kwargs, result, start
-from mwt.solvers.params import ParamSpec, common
+from mwt.solvers.local_search import BUDGET, start
+from mwt.solvers.params import ParamSpec, RustStruct, common
 from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
@@ -80,35 +80,21 @@ PARAMS = (
 def run_sa(
     pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
 ) -> dict[str, Any]:
-    """The solver core registered as ``"sa"``."""
+    """The solver core registered as ``"sa"``. ``vars(p)``, the fields as a dict (the
+    binding reads a copy), costs far less than ``dataclasses.asdict`` on short runs."""
     with progress_callback(progress, desc="sa", unit="T") as callback:
-        out = _core.sa_solve(
-            pts,
-            weight,
-            int(seed or 0),
-            t0=p.t0,
-            p0=p.p0,
-            alpha=p.alpha,
-            sweeps=p.sweeps,
-            t_final_ratio=p.t_final_ratio,
-            stagnation=p.stagnation,
-            progress=callback,
-            **budget_kwargs(p),
-        )
-    return result(
-        out,
-        (
-            "t0",
-            "temperature_steps",
-            "moves_per_temperature",
-            "accepted_uphill",
-            "rejected",
-            "illegal",
-        ),
-    )
+        return _core.sa_solve(pts, weight, int(seed or 0), vars(p), progress=callback)
 
 
 SPEC = register(
-    SolverSpec("sa", PARAMS, run_sa, True, "simulated annealing over edge flips", version=1)
+    SolverSpec(
+        "sa",
+        PARAMS,
+        run_sa,
+        True,
+        "simulated annealing over edge flips",
+        version=1,
+        rust=RustStruct("crates/mwt-core/src/flip_search/annealing_defaults.rs", "AnnealingParams"),
+    )
 )
 SaParams = SPEC.params_type

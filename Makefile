@@ -54,7 +54,7 @@ bench: setup ## benchmarks; writes bench-out/results.md
 
 JOBS ?= 2
 # The e-sweep comparison set: instances and seeds that every e value has.
-ELIT_SET := seed < 10 and instance_id in ['LD40-1', 'LD40-2', 'LD80-1', 'LD80-2', 'LD120-1', 'LD120-2', 'LD160-1', 'LD160-2']
+ELIT_SET := seed < 10 and instance_id in ['LD40-1', 'LD40-2', 'LD80-1', 'LD80-2']
 reproduce-dorzan2012: setup ## the ACO paper's campaign (5,760 runs + e sweep + Euclidean; resumable) + reports/dorzan2012*/
 	$(BIN)/mwt run +experiment=dorzan2012 -m hydra/launcher=local runner.shards=$(JOBS)
 	$(BIN)/mwt run +experiment=dorzan2012_elitist -m hydra/launcher=local runner.shards=$(JOBS)

@@ -217,7 +217,7 @@ def test_paper_experiments_compose_and_plan(tmp_path, name):
     if name == "dorzan2012_elitist":
         # The e sweep adds the six elit = 1 settings per e, on seeds 0-9, to the same study.
         extra = [r for r in aco if r.params["elitist_weight"] != 1.0]
-        assert len(extra) == 8 * 6 * 3 * 10 and {r.seed for r in extra} == set(range(10))
+        assert len(extra) == 4 * 6 * 3 * 10 and {r.seed for r in extra} == set(range(10))
         assert len(aco) == 5760 + len(extra)
     if name == "dorzan2012_euclidean":
         assert len(aco) == 8 * 12 * 30 and {r.weight for r in plan.runs} == {"euclidean"}

@@ -12,14 +12,16 @@ fresh process (so the peak resident set, its ``VmHWM``, is the solve's own):
   ``bench-out/exact_rows.jsonl`` as it is measured.
 
 Sets: uniform points in [0, 1000]^2 (numpy seed 1) at 10^4, 10^5, 10^6; the
-TSPLIB files usa13509 and d15112 (duplicates dropped) from
-``../shared/data/tsplib``; a clustered set of 10^6 points (100 clusters,
+TSPLIB files usa13509 and d15112 (duplicates dropped) from the committed
+``instances/TSPLIB/``; a clustered set of 10^6 points (100 clusters,
 sd 10, seed 1); the squared weight at n = 160. ``quick=True`` stops at 10^5
 points. ``same_edges`` compares the edge-set hash with the old build's.
 ``x/decade`` columns are the growth of each phase from the uniform set 10
 times smaller (same build and threads). ``load1`` is the load average when the
 case finished: the machine is shared, so wall times include waiting;
 ``cpu_s`` is the process's CPU time (user + system, all threads).
+``MWT_BENCH_EXACT_SETS`` (comma-separated set names, e.g. ``usa13509,d15112``)
+runs only those sets.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 OLD_COMMIT = "64b59d5"
-TSPLIB = ROOT.parent.parent / "shared" / "data" / "tsplib"
+TSPLIB = ROOT / "instances" / "TSPLIB"
 PHASES = ("candidates_s", "triangles_s", "skeleton_s", "faces_s")
 
 
@@ -84,13 +86,18 @@ def _sets(quick: bool, tmp: Path) -> list[tuple[str, str, Path]]:
             (f"uniform {n:.0e}", "euclidean", np.random.default_rng(1).random((n, 2)) * 1000)
         )
     for name in ("usa13509", "d15112"):
-        path = TSPLIB / f"{name}.tsp"
-        if path.exists():
-            sets.append((name, "euclidean", read_instance(path, dedupe=True).points))
+        path = TSPLIB / f"{name}.tsp"  # committed: a missing file is an error, not a skip
+        sets.append((name, "euclidean", read_instance(path, dedupe=True).points))
     if not quick:
         pts = clustered(1_000_000, seed=1, k=100, sd=10.0).points
         sets.append(("clustered 1e6", "euclidean", pts))
     sets.append(("uniform 160", "squared", np.random.default_rng(1).random((160, 2)) * 1000))
+    only = [x.strip() for x in os.environ.get("MWT_BENCH_EXACT_SETS", "").split(",") if x.strip()]
+    if only:
+        unknown = sorted(set(only) - {name for name, _, _ in sets})
+        if unknown:
+            raise SystemExit(f"MWT_BENCH_EXACT_SETS: unknown set(s) {unknown}")
+        sets = [s for s in sets if s[0] in only]
     out = []
     for name, w, pts in sets:
         f = tmp / (name.replace(" ", "_") + ".f64")

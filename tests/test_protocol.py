@@ -43,13 +43,26 @@ def test_a_false_callback_stops_at_a_report_with_the_best_so_far(solver: str) ->
 
 @pytest.mark.parametrize("solver", sorted(LONG))
 def test_ctrl_c_stops_at_the_next_report_and_keeps_the_best(solver: str) -> None:
-    timer = threading.Timer(0.3, _thread.interrupt_main)
-    timer.start()
+    mwt.solve(PTS, solver, seed=1)  # warm: the timed call below is in the core within ms
+    done = threading.Event()
+
+    def ctrl_c() -> None:
+        # Ctrl-C once the solve is under way, and again every second (on a loaded
+        # machine a press can land before the call enters the core); stops with it.
+        if done.wait(0.5):
+            return
+        while not done.is_set():
+            _thread.interrupt_main()
+            done.wait(1.0)
+
+    presser = threading.Thread(target=ctrl_c, daemon=True)
+    presser.start()
     try:
         with pytest.raises(KeyboardInterrupt) as caught:
             mwt.solve(PTS, solver, seed=1, **LONG[solver])
     finally:
-        timer.cancel()
+        done.set()
+        presser.join()
     assert isinstance(caught.value, SolverInterrupted)
     r = caught.value.result
     assert r.valid and r.info["stop_reason"] == "cancelled"

@@ -6,6 +6,7 @@ SolverInterrupted carrying that result."""
 from __future__ import annotations
 
 import _thread
+import signal
 import threading
 
 import numpy as np
@@ -43,6 +44,16 @@ def test_a_false_callback_stops_at_a_report_with_the_best_so_far(solver: str) ->
 
 @pytest.mark.parametrize("solver", sorted(LONG))
 def test_ctrl_c_stops_at_the_next_report_and_keeps_the_best(solver: str) -> None:
+    # Python's own Ctrl-C handler, whatever an earlier test in this process left
+    # installed (interrupt_main does nothing under SIG_IGN or SIG_DFL).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _ctrl_c_case(solver)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _ctrl_c_case(solver: str) -> None:
     mwt.solve(PTS, solver, seed=1)  # warm: the timed call below is in the core within ms
     done = threading.Event()
 

@@ -9,6 +9,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from point_sets import clustered, grid_with_random_integers, integer_grid, uniform
 
 import mwt
 from mwt import _core
@@ -16,27 +17,6 @@ from mwt.instances import load_collection
 from mwt.solvers.aco import AcoParams, aco_instance
 
 FAST = {"ants": 8, "cycles": 6}
-
-
-def uniform(n: int, seed: int) -> np.ndarray:
-    return np.random.default_rng(seed).uniform(0, 1000, size=(n, 2))
-
-
-def clustered(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    centres = rng.uniform(0, 1000, size=(4, 2))
-    return centres[rng.integers(0, 4, size=n)] + rng.normal(0, 15, size=(n, 2))
-
-
-def integer_grid(w: int, h: int) -> np.ndarray:
-    # Long collinear rows and columns, co-circular quadruples, ties everywhere.
-    return np.array([(x, y) for x in range(w) for y in range(h)], dtype=np.float64)
-
-
-def grid_with_random_integers(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    pts = np.unique(rng.integers(0, 12, size=(n, 2)), axis=0)
-    return pts.astype(np.float64)
 
 
 def levcopoulos_like(k: int) -> np.ndarray:

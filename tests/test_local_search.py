@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 import pytest
+from point_sets import clustered, grid_with_random_integers, integer_grid, uniform
 
 import mwt
 from mwt.instances import levcopoulos, load_collection
@@ -23,27 +24,6 @@ from mwt.solvers.sa import SaParams
 
 SOLVERS = ("sa", "hc")
 STARTS = ("delaunay", "greedy", "random")
-
-
-def uniform(n: int, seed: int) -> np.ndarray:
-    return np.random.default_rng(seed).uniform(0, 1000, size=(n, 2))
-
-
-def clustered(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    centres = rng.uniform(0, 1000, size=(4, 2))
-    return centres[rng.integers(0, 4, size=n)] + rng.normal(0, 15, size=(n, 2))
-
-
-def integer_grid(w: int, h: int) -> np.ndarray:
-    # Collinear rows and columns, co-circular quadruples, equal weights: many
-    # illegal and sideways flips.
-    return np.array([(x, y) for x in range(w) for y in range(h)], dtype=np.float64)
-
-
-def grid_with_random_integers(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    return np.unique(rng.integers(0, 12, size=(n, 2)), axis=0).astype(np.float64)
 
 
 INPUTS = {

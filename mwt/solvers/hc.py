@@ -5,14 +5,9 @@ the first-, best- and random-improvement pivot rules (Rust core,
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
-
 from mwt import _core
-from mwt.solvers.local_search import BUDGET, start
+from mwt.solvers.local_search import BUDGET, core_runner, start
 from mwt.solvers.params import ParamSpec, RustStruct
-from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
 PARAMS = (
@@ -28,13 +23,7 @@ PARAMS = (
 )
 
 
-def run_hc(
-    pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
-) -> dict[str, Any]:
-    """The solver core registered as ``"hc"``. ``vars(p)``, the fields as a dict (the
-    binding reads a copy), costs far less than ``dataclasses.asdict`` on short runs."""
-    with progress_callback(progress, desc="hc", unit="it") as callback:
-        return _core.hc_solve(pts, weight, int(seed or 0), vars(p), progress=callback)
+run_hc = core_runner("hc", _core.hc_solve, unit="it")
 
 
 SPEC = register(

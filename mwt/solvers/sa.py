@@ -5,14 +5,9 @@ docs/local_search.md for the algorithm, the parameters and measured figures.
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
-
 from mwt import _core
-from mwt.solvers.local_search import BUDGET, start
+from mwt.solvers.local_search import BUDGET, core_runner, start
 from mwt.solvers.params import ParamSpec, RustStruct, common
-from mwt.solvers.progress import progress_callback
 from mwt.solvers.registry import SolverSpec, register
 
 PARAMS = (
@@ -77,13 +72,7 @@ PARAMS = (
 )
 
 
-def run_sa(
-    pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any = None
-) -> dict[str, Any]:
-    """The solver core registered as ``"sa"``. ``vars(p)``, the fields as a dict (the
-    binding reads a copy), costs far less than ``dataclasses.asdict`` on short runs."""
-    with progress_callback(progress, desc="sa", unit="T") as callback:
-        return _core.sa_solve(pts, weight, int(seed or 0), vars(p), progress=callback)
+run_sa = core_runner("sa", _core.sa_solve, unit="T")
 
 
 SPEC = register(

@@ -4,11 +4,10 @@
 //! protocol's dict (`crate::protocol::solve`: progress, Ctrl-C, the result).
 
 use crate::params::Params;
-use crate::protocol::solve;
+use crate::protocol::observed_solver;
 use mwt_core::flip_search::{
     hill_climbing, simulated_annealing, AnnealingParams, HillClimbingParams,
 };
-use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -47,49 +46,19 @@ fn hc_params(params: &Bound<'_, PyDict>) -> PyResult<HillClimbingParams> {
     Ok(p)
 }
 
-/// Simulated annealing with the resolved parameters `params` (a dict by the
-/// names of `mwt.solvers.sa`). Returns the protocol's dict
-/// (`crate::protocol::outcome_dict`).
-#[pyfunction]
-#[pyo3(signature = (points, weight, seed, params, progress=None))]
-pub fn sa_solve<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    weight: &str,
-    seed: u64,
-    params: &Bound<'py, PyDict>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    solve(
-        py,
-        &points,
-        weight,
-        params,
-        sa_params,
-        progress,
-        |ps, w, p, report| simulated_annealing(ps, w, seed, p, report),
-    )
-}
+observed_solver!(
+    /// Simulated annealing with the resolved parameters `params` (a dict by the
+    /// names of `mwt.solvers.sa`). Returns the protocol's dict
+    /// (`crate::protocol::outcome_dict`).
+    sa_solve,
+    sa_params,
+    simulated_annealing
+);
 
-/// Hill climbing with the resolved parameters `params` (a dict by the names
-/// of `mwt.solvers.hc`). Returns the protocol's dict.
-#[pyfunction]
-#[pyo3(signature = (points, weight, seed, params, progress=None))]
-pub fn hc_solve<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    weight: &str,
-    seed: u64,
-    params: &Bound<'py, PyDict>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    solve(
-        py,
-        &points,
-        weight,
-        params,
-        hc_params,
-        progress,
-        |ps, w, p, report| hill_climbing(ps, w, seed, p, report),
-    )
-}
+observed_solver!(
+    /// Hill climbing with the resolved parameters `params` (a dict by the names
+    /// of `mwt.solvers.hc`). Returns the protocol's dict.
+    hc_solve,
+    hc_params,
+    hill_climbing
+);

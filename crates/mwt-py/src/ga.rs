@@ -3,9 +3,8 @@
 //! the result.
 
 use crate::params::Params;
-use crate::protocol::solve;
+use crate::protocol::observed_solver;
 use mwt_core::ga::params::GaParams;
-use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -36,27 +35,12 @@ fn ga_params(params: &Bound<'_, PyDict>) -> PyResult<GaParams> {
     Ok(p)
 }
 
-/// Run GMWT with the resolved parameters `params` (a dict by the names of
-/// `mwt.solvers.ga`). Returns the protocol's dict
-/// (`crate::protocol::outcome_dict`); the trace's row 0 is the initial
-/// population.
-#[pyfunction]
-#[pyo3(signature = (points, weight, seed, params, progress=None))]
-pub fn ga_solve<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    weight: &str,
-    seed: u64,
-    params: &Bound<'py, PyDict>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    solve(
-        py,
-        &points,
-        weight,
-        params,
-        ga_params,
-        progress,
-        |ps, w, p, report| mwt_core::ga::run(ps, w, seed, p, report),
-    )
-}
+observed_solver!(
+    /// Run GMWT with the resolved parameters `params` (a dict by the names of
+    /// `mwt.solvers.ga`). Returns the protocol's dict
+    /// (`crate::protocol::outcome_dict`); the trace's row 0 is the initial
+    /// population.
+    ga_solve,
+    ga_params,
+    mwt_core::ga::run
+);

@@ -119,3 +119,28 @@ pub fn solve<'py, P: Sync>(
     let (outcome, interrupted) = run_observed(py, progress, |report| run(&ps, w, &params, report))?;
     outcome_dict(py, outcome.map_err(to_py_err)?, interrupted)
 }
+
+/// Defines `#[pyfunction] <name>(points, weight, seed, params, progress=None)`,
+/// the one signature of every iterative solver's binding: `read` turns the
+/// facade's dict into the core's parameter struct, `run(points, weight, seed,
+/// params, report)` is the core entry point; the body is [`solve`].
+macro_rules! observed_solver {
+    ($(#[$doc:meta])* $name:ident, $read:path, $run:path) => {
+        $(#[$doc])*
+        #[pyfunction]
+        #[pyo3(signature = (points, weight, seed, params, progress=None))]
+        pub fn $name<'py>(
+            py: Python<'py>,
+            points: numpy::PyReadonlyArray2<'py, f64>,
+            weight: &str,
+            seed: u64,
+            params: &Bound<'py, pyo3::types::PyDict>,
+            progress: Option<Py<PyAny>>,
+        ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+            $crate::protocol::solve(py, &points, weight, params, $read, progress, |ps, w, p, report| {
+                $run(ps, w, seed, p, report)
+            })
+        }
+    };
+}
+pub(crate) use observed_solver;

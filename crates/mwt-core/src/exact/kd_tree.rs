@@ -159,28 +159,13 @@ impl KdTree {
         hy: f64,
         mut f: impl FnMut(usize) -> bool,
     ) -> bool {
-        let mut stack = [0u32; 64];
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let nd = &self.nodes[stack[top] as usize];
-            if !nd.meets(lx, ly, hx, hy) {
-                continue;
-            }
-            if nd.is_leaf() {
-                for k in nd.start as usize..nd.end as usize {
-                    let p = self.pts[k];
-                    if p.x >= lx && p.x <= hx && p.y >= ly && p.y <= hy && f(k) {
-                        return true;
-                    }
-                }
-            } else {
-                stack[top] = nd.first + 1;
-                stack[top + 1] = nd.first;
-                top += 2;
-            }
-        }
-        false
+        self.any_in_nodes(
+            |nd| nd.meets(lx, ly, hx, hy),
+            |k| {
+                let p = self.pts[k];
+                p.x >= lx && p.x <= hx && p.y >= ly && p.y <= hy && f(k)
+            },
+        )
     }
 }
 

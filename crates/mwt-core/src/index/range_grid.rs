@@ -101,17 +101,24 @@ impl RangeGrid {
     /// box is widened by a relative margin so rounding never loses a point.
     #[inline]
     pub fn for_each_in_box(&self, lx: f64, ly: f64, hx: f64, hy: f64, mut f: impl FnMut(u32)) {
+        self.any_in_box(lx, ly, hx, hy, |i| {
+            f(i);
+            false
+        });
+    }
+
+    /// The cell columns ax..=bx and rows ay..=by under the box, widened by a
+    /// relative margin so that rounding never loses a point.
+    #[inline]
+    fn cell_span(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> (usize, usize, usize, usize) {
         let mx = (hx - lx).abs() * 1e-9 + self.cx * 1e-9;
         let my = (hy - ly).abs() * 1e-9 + self.cy * 1e-9;
-        let (ax, bx) = (self.ix(lx - mx), self.ix(hx + mx));
-        let (ay, by) = (self.iy(ly - my), self.iy(hy + my));
-        for iy in ay..=by {
-            for ix in ax..=bx {
-                for &i in self.cell_items(ix, iy) {
-                    f(i);
-                }
-            }
-        }
+        (
+            self.ix(lx - mx),
+            self.ix(hx + mx),
+            self.iy(ly - my),
+            self.iy(hy + my),
+        )
     }
 
     /// As [`RangeGrid::for_each_in_box`], stopping at the first point for
@@ -125,10 +132,7 @@ impl RangeGrid {
         hy: f64,
         mut f: impl FnMut(u32) -> bool,
     ) -> bool {
-        let mx = (hx - lx).abs() * 1e-9 + self.cx * 1e-9;
-        let my = (hy - ly).abs() * 1e-9 + self.cy * 1e-9;
-        let (ax, bx) = (self.ix(lx - mx), self.ix(hx + mx));
-        let (ay, by) = (self.iy(ly - my), self.iy(hy + my));
+        let (ax, bx, ay, by) = self.cell_span(lx, ly, hx, hy);
         for iy in ay..=by {
             for ix in ax..=bx {
                 for &i in self.cell_items(ix, iy) {
@@ -145,10 +149,7 @@ impl RangeGrid {
     /// (O(rows): the cells of a row are contiguous).
     #[inline]
     pub fn count_in_box(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> usize {
-        let mx = (hx - lx).abs() * 1e-9 + self.cx * 1e-9;
-        let my = (hy - ly).abs() * 1e-9 + self.cy * 1e-9;
-        let (ax, bx) = (self.ix(lx - mx), self.ix(hx + mx));
-        let (ay, by) = (self.iy(ly - my), self.iy(hy + my));
+        let (ax, bx, ay, by) = self.cell_span(lx, ly, hx, hy);
         (ay..=by)
             .map(|iy| (self.start[iy * self.nx + bx + 1] - self.start[iy * self.nx + ax]) as usize)
             .sum()

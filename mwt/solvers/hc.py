@@ -23,7 +23,7 @@ PARAMS = (
 )
 
 
-run_hc = core_runner("hc", _core.hc_solve, unit="it")
+run_hc = core_runner("hc", _core.hc_solve, unit="it", module=__name__)
 
 
 SPEC = register(

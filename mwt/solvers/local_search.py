@@ -43,9 +43,12 @@ BUDGET = (
 )
 
 
-def core_runner(name: str, core: Callable[..., dict[str, Any]], unit: str) -> Callable[..., Any]:
+def core_runner(
+    name: str, core: Callable[..., dict[str, Any]], unit: str, module: str
+) -> Callable[..., Any]:
     """The solver core registered as ``name``: ``core`` is its binding
-    (``_core.sa_solve``, ``_core.hc_solve``), ``unit`` the progress bar's unit.
+    (``_core.sa_solve``, ``_core.hc_solve``), ``unit`` the progress bar's unit,
+    ``module`` the solver's module (where its parameters are declared).
     ``vars(p)``, the fields as a dict (the binding reads a copy), costs far
     less than ``dataclasses.asdict`` on short runs."""
 
@@ -56,4 +59,5 @@ def core_runner(name: str, core: Callable[..., dict[str, Any]], unit: str) -> Ca
             return core(pts, weight, int(seed or 0), vars(p), progress=callback)
 
     run.__name__ = run.__qualname__ = f"run_{name}"
+    run.__module__ = module
     return run

@@ -72,7 +72,7 @@ PARAMS = (
 )
 
 
-run_sa = core_runner("sa", _core.sa_solve, unit="T")
+run_sa = core_runner("sa", _core.sa_solve, unit="T", module=__name__)
 
 
 SPEC = register(

@@ -26,7 +26,7 @@
 //! side of keeping an edge. Edges through a third input point are dropped
 //! (no triangulation contains them). All convex hull edges are included.
 
-use crate::exact::angle::fast_atan2;
+use crate::exact::angle::{fast_atan2, PseudoCells};
 use crate::exact::kd_tree::{KdTree, Node};
 use crate::geometry::hull::hull_edges;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
@@ -111,7 +111,7 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
         grid: RangeGrid::new(&tree.pts, 1.0),
         theta,
         tan_t: theta.tan(),
-        factor: witness_factors(theta),
+        bins: Bins::new(theta),
         kill: KillTable::new(theta),
         bbox,
         first_refine: 8.0 * spacing,
@@ -134,247 +134,216 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
 
 /// Bins of the directions a point's partners can have: q lexicographically
 /// after p means direction in [-pi/2, pi/2], bins 48..=63 and 0..=16, plus
-/// one bin of slack on either side against rounding of the angle.
+/// one bin of slack on either side against rounding of the angle: bins
+/// 47..=63 and 0..=17, the *target* bins.
 const TARGET: u64 = !(((1u64 << 29) - 1) << 18);
+/// The target bins are numbered t = 0..NT (bin 47 is t = 0, bin 0 is t = 17)
+/// in the kill-distance arrays, which have 8 more entries so that a window
+/// of 8 bins starting at any target bin fits.
+const NT: usize = 35;
+const T0: i64 = 17;
+const NTP: usize = NT + 8;
+
+/// Index t of target bin `b` (absolute, 0..64) in the kill-distance arrays.
+#[inline]
+fn tix(b: usize) -> usize {
+    (b + T0 as usize) % BINS
+}
 
 /// Bins within reach of a witness for bin 0's left side (bins 0..=8), as a mask.
 const SIDE_SPAN: u64 = (1u64 << 9) - 1;
 
-struct Scratch {
-    left: [f64; BINS],
-    right: [f64; BINS],
-    /// Points seen: (tree index, angle in [0, 2 pi), distance).
-    seen: Vec<(u32, f64, f64)>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
-    pending: Vec<Vec<(u32, f64, f64)>>,
-    wit: Vec<(f64, f64)>,
+/// What a direction in one pseudo-angle cell ([`PseudoCells`]) means for
+/// the bins, computed once from the cell's true angles [lo, hi]:
+/// - `mask`: the bins its directions meet (with a 1e-6 margin), `blo`/`bhi`
+///   the first and last of them (unwrapped bin numbers, floor(angle / BIN_W));
+/// - `bin`: the bin holding all of them with `ANG_EPS` to spare, or `NO_BIN`;
+/// - the windows of target bins that a witness in the cell kills on its
+///   left (`lf`, first index t, and `lsel`, the lane factors) and on its
+///   right (`rf`, `rsel`), as in [`add_witness`].
+#[derive(Clone, Copy)]
+struct CellBins {
+    mask: u64,
+    blo: i8,
+    bhi: i8,
+    bin: u8,
+    lf: u8,
+    lsel: u8,
+    rf: u8,
+    rsel: u8,
 }
 
-impl Default for Scratch {
-    fn default() -> Self {
-        Scratch {
-            left: [f64::INFINITY; BINS],
-            right: [f64::INFINITY; BINS],
-            seen: Vec::new(),
-            heap: BinaryHeap::new(),
-            pending: Vec::new(),
-            wit: Vec::new(),
+const NO_BIN: u8 = u8::MAX;
+
+/// The cell tables and the lane factors of the witness windows.
+struct Bins {
+    cells: Vec<CellBins>,
+    /// `left_lanes[9 j + k][i]` = the squared kill factor of offset j - i
+    /// for lanes i < k, infinity for the others (a window of k bins whose
+    /// first bin has offset j; offsets fall by one per bin on the left).
+    left_lanes: Vec<[f64; 8]>,
+    /// `right_lanes[9 j + k][i]` = the squared factor of offset j + i, i < k.
+    right_lanes: Vec<[f64; 8]>,
+}
+
+impl Bins {
+    fn new(theta: f64) -> Self {
+        let factor = witness_factors(theta);
+        let jmax = factor.len() - 1;
+        assert!(jmax <= 8, "base angle too wide for 8-bin windows");
+        // Squared factors with a margin for the rounding of squared distances.
+        let f2: Vec<f64> = factor
+            .iter()
+            .map(|f| (f * (1.0 + REL_EPS)).powi(2) * (1.0 + REL_EPS))
+            .collect();
+        let mut left_lanes = vec![[f64::INFINITY; 8]; 81];
+        let mut right_lanes = vec![[f64::INFINITY; 8]; 81];
+        for j in 0..9 {
+            for k in 0..9 {
+                for i in 0..k.min(8) {
+                    if j >= i {
+                        left_lanes[9 * j + k][i] = f2[(j - i).min(jmax)];
+                    }
+                    right_lanes[9 * j + k][i] = f2[(j + i).min(jmax)];
+                }
+            }
+        }
+        let cells = (0..PseudoCells::CELLS)
+            .map(|c| {
+                let (lo, hi) = PseudoCells::bounds(c);
+                let blo = floor_i((lo - 1e-6) * INV_BIN_W);
+                let bhi = floor_i((hi + 1e-6) * INV_BIN_W);
+                let b = floor_i(lo * INV_BIN_W);
+                let inside =
+                    lo >= b as f64 * BIN_W + ANG_EPS && hi <= (b + 1) as f64 * BIN_W - ANG_EPS;
+                // Left: bins [b BIN_W, (b + 1) BIN_W] with b BIN_W >= hi - theta + eps
+                // and (b + 1) BIN_W <= lo - eps; beta_max = hi - b BIN_W.
+                let (lf, lsel) = window(
+                    ceil_i((hi - theta + ANG_EPS) * INV_BIN_W),
+                    floor_i((lo - ANG_EPS) * INV_BIN_W) - 1,
+                    |b| floor_i((hi - b as f64 * BIN_W) * INV_BIN_W),
+                    true,
+                );
+                // Right: b BIN_W >= hi + eps and (b + 1) BIN_W <= lo + theta - eps;
+                // beta_max = (b + 1) BIN_W - lo.
+                let (rf, rsel) = window(
+                    ceil_i((hi + ANG_EPS) * INV_BIN_W),
+                    floor_i((lo + theta - ANG_EPS) * INV_BIN_W) - 1,
+                    |b| floor_i(((b + 1) as f64 * BIN_W - lo) * INV_BIN_W),
+                    false,
+                );
+                CellBins {
+                    mask: bin_span(lo, hi),
+                    blo: blo as i8,
+                    bhi: bhi as i8,
+                    bin: if inside {
+                        b.rem_euclid(BINS as i64) as u8
+                    } else {
+                        NO_BIN
+                    },
+                    lf,
+                    lsel,
+                    rf,
+                    rsel,
+                }
+            })
+            .collect();
+        Bins {
+            cells,
+            left_lanes,
+            right_lanes,
+        }
+    }
+
+    /// Bins (mask) met by the directions from p into the box of `nd` (all
+    /// if p is in the closed box). Seen from a point outside, a box spans
+    /// the directions between two of its corners, the clockwise-most and the
+    /// counter-clockwise-most, known from the side of the box that p is on
+    /// (9 regions): the bins from the first bin of the one's cell to the
+    /// last bin of the other's.
+    #[inline]
+    fn node_bins(&self, p: Point, nd: &Node) -> u64 {
+        let (left, right) = (p.x < nd.x0, p.x > nd.x1);
+        let (below, above) = (p.y < nd.y0, p.y > nd.y1);
+        let (cw, ccw) = match (left, right, below, above) {
+            (false, false, false, false) => return !0,
+            (true, _, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y1)),
+            (false, false, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y0)),
+            (_, true, true, _) => ((nd.x1, nd.y1), (nd.x0, nd.y0)),
+            (_, true, false, false) => ((nd.x1, nd.y1), (nd.x1, nd.y0)),
+            (_, true, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y0)),
+            (false, false, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y1)),
+            (true, _, _, true) => ((nd.x0, nd.y0), (nd.x1, nd.y1)),
+            (true, _, false, false) => ((nd.x0, nd.y0), (nd.x0, nd.y1)),
+        };
+        let first = self.cells[PseudoCells::cell(cw.1 - p.y, cw.0 - p.x)].blo as i64;
+        let mut last = self.cells[PseudoCells::cell(ccw.1 - p.y, ccw.0 - p.x)].bhi as i64;
+        if last < first {
+            // The span crosses the direction pi.
+            last += BINS as i64;
+        }
+        let count = last - first + 1;
+        if count >= BINS as i64 {
+            return !0;
+        }
+        ((1u64 << count) - 1).rotate_left(first.rem_euclid(BINS as i64) as u32)
+    }
+
+    /// Record a witness r in cell `cb` at squared distance `d2` from p: on
+    /// the left it lies strictly inside the triangle of every pq with
+    /// direction alpha, 0 < beta = phi - alpha < theta, once |pq| > d
+    /// sin(beta + theta) / sin(theta) (the angle at q is then below theta).
+    /// Over a bin, beta < (j + 1) BIN_W for the bin's offset j, and sin is
+    /// increasing there (beta + theta < pi/2), so `factor[j]` =
+    /// sin((j + 1) BIN_W + theta) / sin(theta) bounds the ratio; squared, as
+    /// the distances are. Likewise on the right with beta = alpha - phi. The
+    /// windows were computed for every angle of the cell, so they hold for
+    /// r's. Eight lanes each side, the unused ones infinite (no branch).
+    #[inline]
+    fn add_witness(&self, cb: &CellBins, d2: f64, left: &mut [f64; NTP], right: &mut [f64; NTP]) {
+        let fl = &self.left_lanes[cb.lsel as usize];
+        let l: &mut [f64; 8] = (&mut left[cb.lf as usize..cb.lf as usize + 8])
+            .try_into()
+            .unwrap();
+        for i in 0..8 {
+            let v = d2 * fl[i];
+            l[i] = if v < l[i] { v } else { l[i] };
+        }
+        let fr = &self.right_lanes[cb.rsel as usize];
+        let r: &mut [f64; 8] = (&mut right[cb.rf as usize..cb.rf as usize + 8])
+            .try_into()
+            .unwrap();
+        for i in 0..8 {
+            let v = d2 * fr[i];
+            r[i] = if v < r[i] { v } else { r[i] };
         }
     }
 }
 
-struct Search<'a> {
-    tree: &'a KdTree,
-    /// Grid over the same points, for the explicit test of short pairs.
-    grid: RangeGrid,
-    theta: f64,
-    tan_t: f64,
-    factor: Vec<f64>,
-    kill: KillTable,
-    bbox: BBox,
-    first_refine: f64,
-    /// Radius step between two checks of the bins.
-    check_step: f64,
-    /// Radius from which subtrees in closed directions are skipped.
-    prune_from: f64,
-}
-
-impl Search<'_> {
-    /// The diamond survivors pq with q lexicographically after p = `p_idx`.
-    ///
-    /// Nearest-first search from p over the tree (Haas 2018 searches the same
-    /// way with exact dead sectors): every point r seen is a witness for the
-    /// angular bins around its direction ([`add_witness`]); a bin is *settled*
-    /// once the radius searched completely exceeds its kill distance on both
-    /// sides, or the bin leaves the bounding box, or its bisection by
-    /// [`interval_done`] succeeds. A subtree is skipped when its angular
-    /// extent only meets bins that need neither partners nor witnesses any
-    /// more, so the search follows the few open directions (along the
-    /// boundary) instead of scanning a whole disc. The search ends when every
-    /// partner bin is settled.
-    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) {
-        let tree = self.tree;
-        let pts = &tree.pts;
-        let p = pts[p_idx];
-        let theta = self.theta;
-        sc.left.fill(f64::INFINITY);
-        sc.right.fill(f64::INFINITY);
-        sc.seen.clear();
-        sc.heap.clear();
-        let bb = &self.bbox;
-        let to_boundary = (p.x - bb.x0)
-            .min(bb.x1 - p.x)
-            .min(p.y - bb.y0)
-            .min(bb.y1 - p.y);
-        let mut reach: Option<[f64; BINS]> = None;
-        let mut settled: u64 = !TARGET;
-        let mut needed: u64 = !0;
-        let mut searched = 0.0f64;
-        let mut next_refine = self.first_refine;
-        let mut next_check = 0.0f64;
-        sc.heap.push(Reverse((0, 0)));
-        while let Some(Reverse((d2, node))) = sc.heap.pop() {
-            let d = f64::from_bits(d2).sqrt();
-            if d > searched {
-                // Every point closer than d has been seen or lies in a skipped subtree.
-                searched = d;
-            }
-            if searched >= next_check {
-                // Checking costs O(bins): do it on a schedule of radii.
-                next_check = searched + self.check_step;
-                let refine_now = searched >= next_refine;
-                if refine_now {
-                    next_refine = searched * 4.0 / 3.0;
-                }
-                if reach.is_none() && searched > to_boundary {
-                    let mut r = [f64::INFINITY; BINS];
-                    for (b, rb) in r.iter_mut().enumerate() {
-                        if TARGET >> b & 1 == 1 {
-                            *rb = sector_reach(bb, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
-                        }
-                    }
-                    reach = Some(r);
-                }
-                // A bin once settled stays settled: reach is fixed and the
-                // kill distances only shrink as witnesses are added.
-                let mut open = !settled;
-                while open != 0 {
-                    let b = open.trailing_zeros() as usize;
-                    open &= open - 1;
-                    let ok = reach.is_some_and(|r| r[b] < searched)
-                        || sc.left[b].max(sc.right[b]) < searched
-                        || (refine_now && {
-                            let lo = b as f64 * BIN_W;
-                            sc.wit.clear();
-                            sc.wit.extend(
-                                sc.seen
-                                    .iter()
-                                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
-                                    .map(|s| (s.1, s.2)),
-                            );
-                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4)
-                        });
-                    if ok {
-                        settled |= 1 << b;
-                    }
-                }
-                if settled == !0 {
-                    break;
-                }
-                if searched >= self.prune_from {
-                    needed = 0;
-                    let mut open = !settled;
-                    while open != 0 {
-                        let b = open.trailing_zeros() as usize;
-                        open &= open - 1;
-                        needed |= 1 << b;
-                        if sc.left[b] >= searched {
-                            needed |= SIDE_SPAN.rotate_left(b as u32);
-                        }
-                        if sc.right[b] >= searched {
-                            needed |= SIDE_SPAN.rotate_left(((b + BINS - 8) % BINS) as u32);
-                        }
-                    }
-                }
-            }
-            let nd = &tree.nodes[node as usize];
-            if needed != !0 && d2 != 0 && node_bins(p, nd) & needed == 0 {
-                continue;
-            }
-            if nd.is_leaf() {
-                let first = nd.start as usize;
-                for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
-                    let k = first + k;
-                    if k != p_idx {
-                        let (phi, len) =
-                            add_witness(p, r, theta, &self.factor, &mut sc.left, &mut sc.right);
-                        sc.seen.push((k as u32, phi, len));
-                    }
-                }
+/// A witness window of bins first..=last (unwrapped), cut to the target
+/// bins, as (first index t, lane table index 9 j + count); `offset(b)` is
+/// the factor offset the bin needs. The lanes use offsets j - i (left) or
+/// j + i (right): j is the smallest (left: largest) start that covers every
+/// bin's own offset (rounding could make them uneven), so no lane is below it.
+fn window(first: i64, last: i64, offset: impl Fn(i64) -> i64, left: bool) -> (u8, u8) {
+    let (first, last) = (first.max(-T0), last.min(T0));
+    if first > last {
+        return (0, 0);
+    }
+    let count = last - first + 1;
+    assert!(count <= 8, "a witness window of {count} bins");
+    let j = (first..=last)
+        .map(|b| {
+            let i = b - first;
+            if left {
+                offset(b) + i
             } else {
-                for c in [nd.first, nd.first + 1] {
-                    let dc = tree.nodes[c as usize].dist2(p);
-                    sc.heap.push(Reverse((dc.to_bits(), c)));
-                }
+                offset(b) - i
             }
-        }
-        // Partners not killed by the coarse bins, grouped per bin.
-        if sc.pending.len() != BINS {
-            sc.pending = vec![Vec::new(); BINS];
-        }
-        for v in sc.pending.iter_mut() {
-            v.clear();
-        }
-        for &(q_idx, ang, len) in &sc.seen {
-            let q = pts[q_idx as usize];
-            if (q.x, q.y) <= (p.x, p.y) {
-                continue;
-            }
-            let b = ((ang * INV_BIN_W) as usize).min(BINS - 1);
-            let lo = b as f64 * BIN_W;
-            let hi = lo + BIN_W;
-            if ang > lo + ANG_EPS && ang < hi - ANG_EPS && len > sc.left[b].max(sc.right[b]) {
-                continue;
-            }
-            sc.pending[b].push((q_idx, ang, len));
-        }
-        let mut keep: Vec<u32> = Vec::new();
-        for b in 0..BINS {
-            let qs = &sc.pending[b];
-            if qs.is_empty() {
-                continue;
-            }
-            let lo = b as f64 * BIN_W;
-            keep.clear();
-            if qs.len() <= REFINE_MIN {
-                keep.extend(qs.iter().map(|q| q.0));
-            } else {
-                // Many pairs left in one bin (typically along the hull): refine
-                // the bin with the witnesses that can cover part of it.
-                let wit: Vec<(f64, f64)> = sc
-                    .seen
-                    .iter()
-                    .filter(|s| wrap(s.1 - lo).abs() <= BIN_W + theta + 1e-6)
-                    .map(|s| (s.1, s.2))
-                    .collect();
-                refine(lo, lo + BIN_W, qs.clone(), &wit, &self.kill, &mut keep);
-            }
-            for &q_idx in &keep {
-                if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t) {
-                    out.push(Edge::new(p_idx as u32, q_idx));
-                }
-            }
-        }
-    }
-}
-
-/// The bins that the directions from p into the box of `nd` meet (with a
-/// margin), as a mask; all bins if p is in the closed box. Seen from a point
-/// outside, a box spans the directions between two of its corners, the
-/// clockwise-most and the counter-clockwise-most, known from the side of
-/// the box that p is on (9 regions), so two angles suffice.
-#[inline]
-fn node_bins(p: Point, nd: &Node) -> u64 {
-    let (left, right) = (p.x < nd.x0, p.x > nd.x1);
-    let (below, above) = (p.y < nd.y0, p.y > nd.y1);
-    let (cw, ccw) = match (left, right, below, above) {
-        (false, false, false, false) => return !0,
-        (true, _, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y1)),
-        (false, false, true, _) => ((nd.x1, nd.y0), (nd.x0, nd.y0)),
-        (_, true, true, _) => ((nd.x1, nd.y1), (nd.x0, nd.y0)),
-        (_, true, false, false) => ((nd.x1, nd.y1), (nd.x1, nd.y0)),
-        (_, true, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y0)),
-        (false, false, _, true) => ((nd.x0, nd.y1), (nd.x1, nd.y1)),
-        (true, _, _, true) => ((nd.x0, nd.y0), (nd.x1, nd.y1)),
-        (true, _, false, false) => ((nd.x0, nd.y0), (nd.x0, nd.y1)),
-    };
-    let lo = fast_atan2(cw.1 - p.y, cw.0 - p.x);
-    let hi = fast_atan2(ccw.1 - p.y, ccw.0 - p.x);
-    let mut width = hi - lo;
-    if width < 0.0 {
-        width += 2.0 * PI;
-    }
-    bin_span(lo, lo + width)
+        })
+        .fold(if left { 0 } else { i64::MIN }, i64::max)
+        .clamp(0, 8);
+    ((first + T0) as u8, (9 * j + count) as u8)
 }
 
 /// The bins that the direction interval [lo, hi] meets (with a margin), as a mask.
@@ -389,56 +358,212 @@ fn bin_span(lo: f64, hi: f64) -> u64 {
     ((1u64 << count) - 1).rotate_left(first.rem_euclid(BINS as i64) as u32)
 }
 
-/// Record witness r for point p. On the left it lies strictly inside the
-/// triangle of every pq with direction alpha, 0 < beta = phi - alpha < theta,
-/// once |pq| > d sin(beta + theta) / sin(theta) (the angle at q is then below
-/// theta). Over a bin, beta < (j + 1) * BIN_W for the bin's offset j, and sin
-/// is increasing there (beta + theta < pi/2), so `factor[j]` =
-/// sin((j + 1) BIN_W + theta) / sin(theta) bounds the ratio. Likewise on the
-/// right with beta = alpha - phi.
-#[inline]
-fn add_witness(
-    p: Point,
-    r: Point,
+struct Scratch {
+    /// Squared kill distances of the target bins (index [`tix`]) on the
+    /// left and right sides.
+    left: [f64; NTP],
+    right: [f64; NTP],
+    /// Points seen: (tree index, pseudo-angle cell, squared distance).
+    seen: Vec<(u32, u16, f64)>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// (angle in [0, 2 pi), distance) of every point seen, at a bisection.
+    all: Vec<(f64, f64)>,
+    wit: Vec<(f64, f64)>,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            left: [f64::INFINITY; NTP],
+            right: [f64::INFINITY; NTP],
+            seen: Vec::new(),
+            heap: BinaryHeap::new(),
+            all: Vec::new(),
+            wit: Vec::new(),
+        }
+    }
+}
+
+struct Search<'a> {
+    tree: &'a KdTree,
+    /// Grid over the same points, for the explicit test of short pairs.
+    grid: RangeGrid,
     theta: f64,
-    factor: &[f64],
-    left: &mut [f64; BINS],
-    right: &mut [f64; BINS],
-) -> (f64, f64) {
-    let (dx, dy) = (r.x - p.x, r.y - p.y);
-    let len = (dx * dx + dy * dy).sqrt();
-    let d = len * (1.0 + REL_EPS);
-    let phi = fast_atan2(dy, dx);
-    let u = phi * INV_BIN_W;
-    // Left: bins [lo, lo + BIN_W] with phi - theta + eps <= lo, lo + BIN_W <= phi - eps.
-    let first = ceil_i((phi - theta + ANG_EPS) * INV_BIN_W);
-    let last = floor_i((phi - ANG_EPS) * INV_BIN_W) - 1;
-    // beta_max = phi - b * BIN_W; its offset in whole bins, floor(u - b),
-    // drops by one per bin.
-    let j0 = floor_i(u - first as f64);
-    let jmax = factor.len() as i64 - 1;
-    for b in first..=last {
-        let j = (j0 - (b - first)).clamp(0, jmax) as usize;
-        let t = d * factor[j];
-        let bb = b.rem_euclid(BINS as i64) as usize;
-        if t < left[bb] {
-            left[bb] = t;
+    tan_t: f64,
+    bins: Bins,
+    kill: KillTable,
+    bbox: BBox,
+    first_refine: f64,
+    /// Radius step between two checks of the bins.
+    check_step: f64,
+    /// Radius from which subtrees in closed directions are skipped.
+    prune_from: f64,
+}
+
+impl Search<'_> {
+    /// The diamond survivors pq with q lexicographically after p = `p_idx`.
+    ///
+    /// Nearest-first search from p over the tree (Haas 2018 searches the same
+    /// way with exact dead sectors): every point r seen is a witness for the
+    /// angular bins around its direction ([`Bins::add_witness`]); a bin is
+    /// *settled* once the radius searched completely exceeds its kill
+    /// distance on both sides, or the bin leaves the bounding box, or its
+    /// bisection by [`interval_done`] succeeds. A subtree, or a point of a
+    /// leaf, is skipped when its angular extent only meets bins that need
+    /// neither partners nor witnesses any more, so the search follows the few
+    /// open directions (along the boundary) instead of scanning a whole disc.
+    /// The search ends when every partner bin is settled. Directions are
+    /// located by their pseudo-angle cell ([`PseudoCells`]), no arctangent,
+    /// and distances are compared squared.
+    fn point(&self, p_idx: usize, sc: &mut Scratch, out: &mut Vec<Edge>) {
+        let tree = self.tree;
+        let pts = &tree.pts;
+        let p = pts[p_idx];
+        let theta = self.theta;
+        let cells = &self.bins.cells;
+        sc.left.fill(f64::INFINITY);
+        sc.right.fill(f64::INFINITY);
+        sc.seen.clear();
+        sc.heap.clear();
+        let bb = &self.bbox;
+        let to_boundary = (p.x - bb.x0)
+            .min(bb.x1 - p.x)
+            .min(p.y - bb.y0)
+            .min(bb.y1 - p.y);
+        // Squared reach of the target bins, once the search passes the boundary.
+        let mut reach: Option<[f64; NT]> = None;
+        let mut settled: u64 = !TARGET;
+        let mut needed: u64 = !0;
+        let mut searched2 = 0.0f64;
+        let mut next_refine = self.first_refine;
+        let mut next_check2 = 0.0f64;
+        let prune_from2 = self.prune_from * self.prune_from;
+        sc.heap.push(Reverse((0, 0)));
+        while let Some(Reverse((d2b, node))) = sc.heap.pop() {
+            let d2 = f64::from_bits(d2b);
+            if d2 > searched2 {
+                // Every point closer than d has been seen or lies in a skipped subtree.
+                searched2 = d2;
+            }
+            if searched2 >= next_check2 {
+                // Checking costs O(bins): do it on a schedule of radii.
+                let searched = searched2.sqrt();
+                next_check2 = (searched + self.check_step).powi(2);
+                let refine_now = searched >= next_refine;
+                if refine_now {
+                    next_refine = searched * 4.0 / 3.0;
+                }
+                if reach.is_none() && searched > to_boundary {
+                    let mut r = [f64::INFINITY; NT];
+                    for b in 0..BINS {
+                        if TARGET >> b & 1 == 1 {
+                            let x = sector_reach(bb, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
+                            r[tix(b)] = x * x;
+                        }
+                    }
+                    reach = Some(r);
+                }
+                if refine_now {
+                    // The angles and distances of the points seen, for the
+                    // bisections below (exact angles: rarely needed).
+                    sc.all.clear();
+                    sc.all.extend(sc.seen.iter().map(|s| {
+                        let r = pts[s.0 as usize];
+                        let phi = fast_atan2(r.y - p.y, r.x - p.x);
+                        (if phi < 0.0 { phi + 2.0 * PI } else { phi }, s.2.sqrt())
+                    }));
+                }
+                // A bin once settled stays settled: reach is fixed and the
+                // kill distances only shrink as witnesses are added.
+                let mut open = !settled;
+                while open != 0 {
+                    let b = open.trailing_zeros() as usize;
+                    open &= open - 1;
+                    let t = tix(b);
+                    let ok = reach.is_some_and(|r| r[t] < searched2)
+                        || sc.left[t].max(sc.right[t]) < searched2
+                        || (refine_now && {
+                            let lo = b as f64 * BIN_W;
+                            sc.wit.clear();
+                            sc.wit.extend(
+                                sc.all
+                                    .iter()
+                                    .filter(|s| wrap(s.0 - lo).abs() <= BIN_W + theta + 1e-6),
+                            );
+                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4)
+                        });
+                    if ok {
+                        settled |= 1 << b;
+                    }
+                }
+                if settled == !0 {
+                    break;
+                }
+                if searched2 >= prune_from2 {
+                    needed = 0;
+                    let mut open = !settled;
+                    while open != 0 {
+                        let b = open.trailing_zeros() as usize;
+                        open &= open - 1;
+                        let t = tix(b);
+                        needed |= 1 << b;
+                        if sc.left[t] >= searched2 {
+                            needed |= SIDE_SPAN.rotate_left(b as u32);
+                        }
+                        if sc.right[t] >= searched2 {
+                            needed |= SIDE_SPAN.rotate_left(((b + BINS - 8) % BINS) as u32);
+                        }
+                    }
+                }
+            }
+            let nd = &tree.nodes[node as usize];
+            if needed != !0 && d2b != 0 && self.bins.node_bins(p, nd) & needed == 0 {
+                continue;
+            }
+            if nd.is_leaf() {
+                let first = nd.start as usize;
+                for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
+                    let k = first + k;
+                    if k == p_idx {
+                        continue;
+                    }
+                    let (dx, dy) = (r.x - p.x, r.y - p.y);
+                    let c = PseudoCells::cell(dy, dx);
+                    let cb = &cells[c];
+                    // Needed neither as a partner nor as a witness (its bins
+                    // are settled, it is at least as far as the radius searched).
+                    if cb.mask & needed == 0 {
+                        continue;
+                    }
+                    let r2 = dx * dx + dy * dy;
+                    self.bins.add_witness(cb, r2, &mut sc.left, &mut sc.right);
+                    sc.seen.push((k as u32, c as u16, r2));
+                }
+            } else {
+                for c in [nd.first, nd.first + 1] {
+                    let dc = tree.nodes[c as usize].dist2(p);
+                    sc.heap.push(Reverse((dc.to_bits(), c)));
+                }
+            }
+        }
+        // The partners the bins do not kill get the explicit test.
+        for &(q_idx, c, r2) in &sc.seen {
+            let q = pts[q_idx as usize];
+            if (q.x, q.y) <= (p.x, p.y) {
+                continue;
+            }
+            let b = cells[c as usize].bin;
+            if b != NO_BIN {
+                let t = tix(b as usize);
+                if r2 > sc.left[t].max(sc.right[t]) {
+                    continue;
+                }
+            }
+            if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t) {
+                out.push(Edge::new(p_idx as u32, q_idx));
+            }
         }
     }
-    // Right: bins with phi + eps <= lo, lo + BIN_W <= phi + theta - eps.
-    let first = ceil_i((phi + ANG_EPS) * INV_BIN_W);
-    let last = floor_i((phi + theta - ANG_EPS) * INV_BIN_W) - 1;
-    // beta_max = (b + 1) * BIN_W - phi; floor((b + 1) - u) grows by one per bin.
-    let j0 = floor_i((first + 1) as f64 - u);
-    for b in first..=last {
-        let j = (j0 + (b - first)).clamp(0, jmax) as usize;
-        let t = d * factor[j];
-        let bb = b.rem_euclid(BINS as i64) as usize;
-        if t < right[bb] {
-            right[bb] = t;
-        }
-    }
-    (if phi < 0.0 { phi + 2.0 * PI } else { phi }, len)
 }
 
 /// Is every direction of [lo, lo + w] settled beyond distance `searched`:
@@ -523,9 +648,6 @@ impl KillTable {
     }
 }
 
-/// Bins with at most this many undecided pairs go straight to the explicit test.
-const REFINE_MIN: usize = 4;
-
 /// Angle difference wrapped into (-pi, pi].
 #[inline]
 fn wrap(a: f64) -> f64 {
@@ -545,50 +667,6 @@ fn wrap(a: f64) -> f64 {
         a += 2.0 * PI;
     }
     a
-}
-
-/// Bisect the direction interval [lo, hi]: kill the pairs (q, angle, length)
-/// that the witnesses (angle, distance) cover on both sides for every
-/// direction of the interval, push the rest to `keep` once few are left.
-/// Same bounds as [`add_witness`], evaluated exactly for the interval.
-fn refine(
-    lo: f64,
-    hi: f64,
-    qs: Vec<(u32, f64, f64)>,
-    wit: &[(f64, f64)],
-    kt: &KillTable,
-    keep: &mut Vec<u32>,
-) {
-    let w = hi - lo;
-    let (lt, rt) = interval_thresholds(lo, hi, wit, kt);
-    let dead = lt.max(rt);
-    let rest: Vec<(u32, f64, f64)> = qs
-        .into_iter()
-        .filter(|&(_, a, len)| {
-            let off = wrap(a - lo);
-            !(off > ANG_EPS && off < w - ANG_EPS && len > dead)
-        })
-        .collect();
-    if rest.len() <= REFINE_MIN || w < 1e-6 {
-        keep.extend(rest.iter().map(|q| q.0));
-        return;
-    }
-    let mid = lo + 0.5 * w;
-    let (a, b): (Vec<_>, Vec<_>) = rest
-        .into_iter()
-        .partition(|&(_, ang, _)| wrap(ang - lo) < 0.5 * w);
-    let near = |x: f64, y: f64| -> Vec<(f64, f64)> {
-        wit.iter()
-            .copied()
-            .filter(|&(phi, _)| wrap(phi - x).abs() <= (y - x) + kt.theta + 1e-6)
-            .collect()
-    };
-    if !a.is_empty() {
-        refine(lo, mid, a, &near(lo, mid), kt, keep);
-    }
-    if !b.is_empty() {
-        refine(mid, hi, b, &near(mid, hi), kt, keep);
-    }
 }
 
 /// Floor of a small finite value as an integer (no libm call).

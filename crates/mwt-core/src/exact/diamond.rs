@@ -72,6 +72,114 @@ fn clearly_in_left_triangle(p: Point, q: Point, r: Point, tan_t: f64) -> bool {
     cross_q > eps_q && cross_q < tan_t * dot_q - eps_q
 }
 
+/// [`clearly_in_left_triangle`] of one pair p, q for many points r, on
+/// both sides at once and without square roots where they cannot matter:
+/// the margins REL_EPS |pq| |pr| and REL_EPS |pq| |qr| are only computed
+/// (exactly as there) when a comparison falls between their cheap bounds
+/// REL_EPS |pq| max(|dx|, |dy|) and REL_EPS |pq| (|dx| + |dy|). Every
+/// decision is the one `clearly_in_left_triangle` makes (tested).
+struct PairTest {
+    p: Point,
+    q: Point,
+    ux: f64,
+    uy: f64,
+    /// REL_EPS |pq|, as `clearly_in_left_triangle` computes it.
+    eps_u: f64,
+    tan_t: f64,
+}
+
+/// A lazily computed margin REL_EPS |pq| |v| with its cheap bounds.
+struct Margin {
+    lo: f64,
+    hi: f64,
+    eps_u: f64,
+    vx: f64,
+    vy: f64,
+    exact: Option<f64>,
+}
+
+impl Margin {
+    #[inline]
+    fn new(eps_u: f64, vx: f64, vy: f64) -> Self {
+        let (ax, ay) = (vx.abs(), vy.abs());
+        Margin {
+            lo: eps_u * ax.max(ay) * (1.0 - 1e-12),
+            hi: eps_u * (ax + ay) * (1.0 + 1e-12),
+            eps_u,
+            vx,
+            vy,
+            exact: None,
+        }
+    }
+    #[inline]
+    fn exact(&mut self) -> f64 {
+        *self
+            .exact
+            .get_or_insert_with(|| self.eps_u * (self.vx * self.vx + self.vy * self.vy).sqrt())
+    }
+    /// x > eps.
+    #[inline]
+    fn above(&mut self, x: f64) -> bool {
+        if x > self.hi {
+            true
+        } else if x <= self.lo {
+            false
+        } else {
+            x > self.exact()
+        }
+    }
+    /// x < t - eps (rounded as written; rounding is monotone).
+    #[inline]
+    fn below(&mut self, x: f64, t: f64) -> bool {
+        if x < t - self.hi {
+            true
+        } else if x >= t - self.lo {
+            false
+        } else {
+            x < t - self.exact()
+        }
+    }
+}
+
+impl PairTest {
+    fn new(p: Point, q: Point, tan_t: f64) -> Self {
+        let (ux, uy) = (q.x - p.x, q.y - p.y);
+        let lu = (ux * ux + uy * uy).sqrt();
+        PairTest {
+            p,
+            q,
+            ux,
+            uy,
+            eps_u: REL_EPS * lu,
+            tan_t,
+        }
+    }
+    /// (clearly_in_left_triangle(p, q, r), clearly_in_left_triangle(q, p, r)).
+    /// With u = q - p, v = r - p, w = r - q, the second's cross and dot
+    /// products are the first's negated or swapped, bit for bit.
+    #[inline]
+    fn sides(&self, r: Point) -> (bool, bool) {
+        let (ux, uy) = (self.ux, self.uy);
+        let (vx, vy) = (r.x - self.p.x, r.y - self.p.y);
+        let (wx, wy) = (r.x - self.q.x, r.y - self.q.y);
+        let cp = ux * vy - uy * vx;
+        let dp = ux * vx + uy * vy;
+        let cq = ux * wy - uy * wx;
+        let dq = -(ux * wx + uy * wy);
+        let (tp, tq) = (self.tan_t * dp, self.tan_t * dq);
+        // Quick exit: r is inside neither angle (at p, or at q).
+        if (cp.abs() >= tp) | (cq.abs() >= tq) {
+            return (false, false);
+        }
+        let mut ep = Margin::new(self.eps_u, vx, vy);
+        let mut eq = Margin::new(self.eps_u, wx, wy);
+        let left = ep.above(cp) && ep.below(cp, tp) && eq.above(cq) && eq.below(cq, tq);
+        let right =
+            !left && eq.above(-cq) && eq.below(-cq, tq) && ep.above(-cp) && ep.below(-cp, tp);
+        (left, right)
+    }
+}
+
 /// Diamond-test survivors of all pairs, plus all convex hull edges, sorted.
 /// Never contains an edge that passes through a third input point. Runs on
 /// the current rayon pool (the result does not depend on its size).
@@ -781,6 +889,7 @@ fn survives_in_box(
     bx: (f64, f64, f64, f64),
 ) -> bool {
     let (p, q) = (pts[p_idx], pts[q_idx]);
+    let pt = PairTest::new(p, q, tan_t);
     let mut left_full = false;
     let mut right_full = false;
     // Stops at a point on the segment or once both sides hold a point.
@@ -797,11 +906,9 @@ fn survives_in_box(
         if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
             return true;
         }
-        if !left_full && clearly_in_left_triangle(p, q, r, tan_t) {
-            left_full = true;
-        } else if !right_full && clearly_in_left_triangle(q, p, r, tan_t) {
-            right_full = true;
-        }
+        let (in_left, in_right) = pt.sides(r);
+        left_full |= in_left;
+        right_full |= in_right;
         left_full && right_full
     });
     !killed
@@ -939,6 +1046,56 @@ mod tests {
             &extra[..extra.len().min(10)],
             &missing[..missing.len().min(10)]
         );
+    }
+
+    /// The pair test decides exactly as `clearly_in_left_triangle`, on
+    /// random, lattice and near-boundary points.
+    #[test]
+    fn pair_test_equals_the_plain_test() {
+        let mut rng = Pcg64::seed_from_u64(9);
+        let t = DIAMOND_ANGLE * (1.0 - 1e-9);
+        let tan_t = t.tan();
+        let mut hits = [0usize; 2];
+        for i in 0..200_000 {
+            let g = |rng: &mut Pcg64| {
+                if i % 3 == 0 {
+                    rng.random_range(-4..5) as f64
+                } else {
+                    rng.random::<f64>() * 8.0 - 4.0
+                }
+            };
+            let p = Point::new(g(&mut rng), g(&mut rng));
+            let q = Point::new(g(&mut rng), g(&mut rng));
+            if p == q {
+                continue;
+            }
+            let mut r = Point::new(g(&mut rng), g(&mut rng));
+            if i % 5 == 1 {
+                // On (or next to) a side of the left triangle.
+                let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
+                let h = 0.5 * tan_t;
+                let apex = Point::new(mx - (q.y - p.y) * h, my + (q.x - p.x) * h);
+                let s = rng.random::<f64>();
+                let (a, b) = if rng.random::<bool>() {
+                    (p, apex)
+                } else {
+                    (q, apex)
+                };
+                r = Point::new(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y));
+            }
+            let want = (
+                clearly_in_left_triangle(p, q, r, tan_t),
+                clearly_in_left_triangle(q, p, r, tan_t),
+            );
+            assert_eq!(
+                PairTest::new(p, q, tan_t).sides(r),
+                want,
+                "{p:?} {q:?} {r:?}"
+            );
+            hits[0] += usize::from(want.0);
+            hits[1] += usize::from(want.1);
+        }
+        assert!(hits[0] > 1000 && hits[1] > 1000, "{hits:?}");
     }
 
     #[test]

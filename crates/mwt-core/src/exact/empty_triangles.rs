@@ -183,17 +183,77 @@ fn strictly_inside(pts: &[Point], tri: [usize; 3], k: usize) -> bool {
         && orient(c, a, p) == Ordering::Greater
 }
 
-/// [`is_empty`] over the grid cells under the triangle's box.
+/// [`is_empty`] over the grid cells under the triangle, row by row
+/// ([`RangeGrid::any_in_convex`]), with a floating-point filter in front of
+/// the exact orientation tests ([`InsideTest`]).
 fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
     let pts = &tree.pts;
-    let [a, b, c] = tri.map(|i| pts[i]);
+    let test = InsideTest::new(pts, tri);
+    let [a, b, c] = test.v;
     !grid.any_in_box(
         a.x.min(b.x).min(c.x),
         a.y.min(b.y).min(c.y),
         a.x.max(b.x).max(c.x),
         a.y.max(b.y).max(c.y),
-        |k| strictly_inside(pts, tri, k as usize),
+        |k| test.strictly_inside(pts, k as usize),
     )
+}
+
+/// Strict interiority in one ccw triangle for many points: each
+/// orientation is first evaluated in floating point with the error bound
+/// of `robust::orient2d`'s own filter (the same products of rounded
+/// coordinate differences), and only when that is inconclusive exactly.
+/// Decides exactly as [`strictly_inside`].
+struct InsideTest {
+    tri: [usize; 3],
+    v: [Point; 3],
+    /// Side vectors v[k + 1] - v[k].
+    e: [(f64, f64); 3],
+}
+
+impl InsideTest {
+    fn new(pts: &[Point], tri: [usize; 3]) -> Self {
+        let v = tri.map(|i| pts[i]);
+        let e = [0, 1, 2].map(|k| {
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            (b.x - a.x, b.y - a.y)
+        });
+        InsideTest { tri, v, e }
+    }
+    #[inline]
+    fn strictly_inside(&self, pts: &[Point], k: usize) -> bool {
+        if k == self.tri[0] || k == self.tri[1] || k == self.tri[2] {
+            return false;
+        }
+        let p = pts[k];
+        // The three filtered signs without early exits (the outcomes are
+        // data-dependent: branches on them would be mispredicted).
+        let (mut pos, mut neg) = (true, false);
+        let mut det = [0.0; 3];
+        let mut bound = [0.0; 3];
+        for s in 0..3 {
+            let a = self.v[s];
+            let (ex, ey) = self.e[s];
+            let t1 = ex * (p.y - a.y);
+            let t2 = ey * (p.x - a.x);
+            det[s] = t1 - t2;
+            // robust::orient2d's bound (Ozaki et al.), valid for this form
+            // too: two products of rounded differences of input coordinates.
+            bound[s] = 3.330_669_062_177_372_2e-16 * (t1 + t2).abs();
+            pos &= det[s] > bound[s];
+            neg |= det[s] < -bound[s];
+        }
+        if neg {
+            return false;
+        }
+        if pos {
+            return true;
+        }
+        // Some sign is uncertain, none certainly negative: exactly.
+        (0..3).all(|s| {
+            det[s] > bound[s] || orient(self.v[s], self.v[(s + 1) % 3], p) == Ordering::Greater
+        })
+    }
 }
 
 /// [`is_empty`] over the tree nodes that meet the triangle (grown by a margin).

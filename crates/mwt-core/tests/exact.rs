@@ -1,6 +1,7 @@
 //! The exact solver against independent references: exhaustive enumeration
 //! of all triangulations (n <= 10), and structural checks on larger sets.
 
+use mwt_core::exact::diamond::diamond_candidates;
 use mwt_core::exact::{solve_exact, ExactOptions};
 use mwt_core::geometry::hull::triangulation_edge_count;
 use mwt_core::geometry::predicates::{point_in_segment_interior, segments_conflict};
@@ -154,6 +155,16 @@ fn check_against_brute(ps: &PointSet, w: Weight, what: &str) {
     }
     let tw = total_weight(ps.points(), &sol.edges, w);
     assert_eq!(tw.to_bits(), sol.weight.to_bits());
+    // The candidate filter keeps every edge of the brute-force MWT.
+    if w == Weight::Euclidean {
+        let cand = diamond_candidates(ps);
+        for e in &bedges {
+            assert!(
+                cand.binary_search(e).is_ok(),
+                "{what}: MWT edge {e:?} not a diamond candidate"
+            );
+        }
+    }
 }
 
 #[test]

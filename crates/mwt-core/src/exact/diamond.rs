@@ -1140,6 +1140,31 @@ mod tests {
         same(&diamond_candidates(&ps), &brute(&ps));
     }
 
+    /// Boundary-heavy and uneven sets (every point near the hull of a thin
+    /// strip, a dense cluster in a sparse background): the sector reach,
+    /// the bisection of boundary bins and the skipping of settled subtrees
+    /// and points all matter there.
+    #[test]
+    fn matches_brute_force_strip_and_cluster_in_background() {
+        let mut rng = Pcg64::seed_from_u64(21);
+        let strip: Vec<Point> = (0..400)
+            .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 15.0))
+            .collect();
+        let ps = PointSet::new(strip).unwrap();
+        same(&diamond_candidates(&ps), &brute(&ps));
+        let mut pts: Vec<Point> = (0..150)
+            .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0))
+            .collect();
+        for _ in 0..250 {
+            pts.push(Point::new(
+                400.0 + rng.random::<f64>() * 8.0,
+                600.0 + rng.random::<f64>() * 8.0,
+            ));
+        }
+        let ps = PointSet::new(pts).unwrap();
+        same(&diamond_candidates(&ps), &brute(&ps));
+    }
+
     #[test]
     fn same_edges_whatever_the_thread_count() {
         let ps = uniform(3000, 5);

@@ -145,50 +145,6 @@ impl RangeGrid {
         false
     }
 
-    /// As [`RangeGrid::any_in_box`] for the points of a convex polygon
-    /// `poly` (its bounding box is the box): in each row of cells only the
-    /// columns under the polygon's part in the row (a thin triangle's box
-    /// holds several times its area). Conservative: the row's strip and the
-    /// polygon's extent in it are widened by relative margins, so every
-    /// point of the closed polygon is visited.
-    pub fn any_in_convex(&self, poly: &[Point], mut f: impl FnMut(u32) -> bool) -> bool {
-        let (mut lx, mut ly, mut hx, mut hy) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for v in poly {
-            (lx, ly, hx, hy) = (lx.min(v.x), ly.min(v.y), hx.max(v.x), hy.max(v.y));
-        }
-        let (ax, bx, ay, by) = self.cell_span(lx, ly, hx, hy);
-        if ay == by {
-            return self.any_in_box(lx, ly, hx, hy, f);
-        }
-        // A point in row iy has (y - y0) / cy in [iy, iy + 1) as rounded, so
-        // its y is in the nominal strip up to rounding of the coordinates.
-        let my = 1e-9 * (self.cy + ly.abs().max(hy.abs()));
-        let mx = 1e-9 * (hx - lx) + 1e-12 * (lx.abs().max(hx.abs()));
-        for iy in ay..=by {
-            let ylo = self.y0 + iy as f64 * self.cy - my;
-            let yhi = self.y0 + (iy + 1) as f64 * self.cy + my;
-            let (xl, xh) = convex_x_range(poly, ylo, yhi);
-            if xl > xh {
-                continue;
-            }
-            // ix is monotone in x, so the widened range's columns hold every
-            // point whose x is in it.
-            let (c0, c1) = (self.ix(xl - mx).max(ax), self.ix(xh + mx).min(bx));
-            if c0 > c1 {
-                continue;
-            }
-            let row = iy * self.nx;
-            let items =
-                &self.items[self.start[row + c0] as usize..self.start[row + c1 + 1] as usize];
-            for &i in items {
-                if f(i) {
-                    return true;
-                }
-            }
-        }
-        false
-    }
-
     /// The number of points that [`RangeGrid::for_each_in_box`] would visit
     /// (O(rows): the cells of a row are contiguous).
     #[inline]
@@ -198,31 +154,4 @@ impl RangeGrid {
             .map(|iy| (self.start[iy * self.nx + bx + 1] - self.start[iy * self.nx + ax]) as usize)
             .sum()
     }
-}
-
-/// The x extent [lo, hi] of the part of the convex polygon `poly` in the
-/// strip ylo <= y <= yhi (lo > hi if none), from its edges clipped to the
-/// strip (every vertex of that part lies on an edge of the polygon).
-#[inline]
-fn convex_x_range(poly: &[Point], ylo: f64, yhi: f64) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..poly.len() {
-        let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
-        let (u, v) = if a.y <= b.y { (a, b) } else { (b, a) };
-        if v.y < ylo || u.y > yhi {
-            continue;
-        }
-        let (xa, xb) = if v.y == u.y {
-            (u.x, v.x)
-        } else {
-            let s = (v.x - u.x) / (v.y - u.y);
-            (
-                u.x + (ylo.max(u.y) - u.y) * s,
-                u.x + (yhi.min(v.y) - u.y) * s,
-            )
-        };
-        lo = lo.min(xa).min(xb);
-        hi = hi.max(xa).max(xb);
-    }
-    (lo, hi)
 }

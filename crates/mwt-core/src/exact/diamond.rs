@@ -19,8 +19,23 @@
 //! distances. The search stops once every bin that can hold a partner q
 //! (q after p in (x, y) order) is dead (or leaves the bounding box) beyond the
 //! radius searched completely, so the unseen points q need no test; subtrees
-//! whose directions meet no open bin are skipped. Seen pairs get the
-//! explicit test.
+//! and points of a leaf whose directions meet no open bin are skipped. Seen
+//! pairs the bins do not kill get the explicit test, which alone decides:
+//! the result is exactly the set of pairs passing the test (tested against a
+//! quadratic brute force), however coarse the bins.
+//!
+//! Why skipping is safe (the argument of Haas 2018, Sect. 3, for dead
+//! sectors, here per bin): a witness seen at any time is a valid witness, so
+//! bins only ever die sooner with more of them; a skipped subtree or point
+//! lies beyond the radius already searched, in bins that are dead beyond
+//! that radius (every pair in them has a witness in both triangles, or the
+//! bin leaves the bounding box first), so it holds no partner that could
+//! survive, and it is needed as a witness by no open bin.
+//!
+//! Directions are located without arctangents: a pseudo-angle cell
+//! ([`PseudoCells`], 1024 cells, each with the true angles it spans plus a
+//! margin) gives a direction's bins and its witness windows from a table
+//! ([`CellBins`]); distances are compared squared.
 //!
 //! Conservative: every margin (angles, lengths, the inside test) errs on the
 //! side of keeping an edge. Edges through a third input point are dropped

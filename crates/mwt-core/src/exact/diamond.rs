@@ -245,11 +245,17 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
     let chunks: Vec<Vec<Edge>> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .map_init(Scratch::default, |sc, c| {
-            let mut out = Vec::new();
+            // Into a reused buffer, then copied at its exact size: no trail
+            // of freed doubling buffers per chunk (glibc kept ~60 MB of
+            // those at 10^6 points until a later phase's peak).
+            let mut out = std::mem::take(&mut sc.out);
+            out.clear();
             for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 search.point(p, sc, &mut out);
             }
-            out
+            let exact = out.to_vec();
+            sc.out = out;
+            exact
         })
         .collect();
     chunks.concat()
@@ -492,6 +498,8 @@ struct Scratch {
     /// (angle in [0, 2 pi), distance) of every point seen, at a bisection.
     all: Vec<(f64, f64)>,
     wit: Vec<(f64, f64)>,
+    /// The output buffer of a chunk of points.
+    out: Vec<Edge>,
 }
 
 impl Default for Scratch {
@@ -503,6 +511,7 @@ impl Default for Scratch {
             heap: BinaryHeap::new(),
             all: Vec::new(),
             wit: Vec::new(),
+            out: Vec::new(),
         }
     }
 }

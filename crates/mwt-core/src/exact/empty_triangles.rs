@@ -33,8 +33,7 @@ impl EmptyTriangles {
         const CHUNK: usize = 1024;
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
-        let chunk = |c: usize| {
-            let mut out = Vec::new();
+        let chunk = |c: usize, out: &mut Vec<[u32; 3]>| {
             for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
                 let e = g.edges[e_ab];
                 let (a, b) = (e.a(), e.b());
@@ -72,7 +71,6 @@ impl EmptyTriangles {
                     }
                 }
             }
-            out
         };
         // Blocks of chunks, appended in order: the parallel parts of one
         // block at a time are held twice (not all triangles), and the list is
@@ -82,7 +80,16 @@ impl EmptyTriangles {
         let mut slots: Vec<[u32; 3]> = Vec::new();
         for b0 in (0..chunks).step_by(per_block) {
             let b1 = (b0 + per_block).min(chunks);
-            let parts: Vec<Vec<[u32; 3]>> = (b0..b1).into_par_iter().map(chunk).collect();
+            // Each chunk into a reused buffer, copied at its exact size (no
+            // trail of freed doubling buffers for the allocator to keep).
+            let parts: Vec<Vec<[u32; 3]>> = (b0..b1)
+                .into_par_iter()
+                .map_init(Vec::new, |buf, c| {
+                    buf.clear();
+                    chunk(c, buf);
+                    buf.to_vec()
+                })
+                .collect();
             let add: usize = parts.iter().map(Vec::len).sum();
             if slots.capacity() < slots.len() + add {
                 let done = (b1 * CHUNK).min(m);

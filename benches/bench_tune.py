@@ -4,12 +4,14 @@ trial), with 1 and 2 worker processes, and the tuning overhead.
 
 Each measurement is the real command (``python -m mwt.tuning.app``) on a fresh
 study. For trials per minute the pruner is off, so that every trial does its
-32 runs and the trials of the two cases are the same amount of work (TPE
-still chooses different settings, whose ACO runs differ in cost, so the
-speed-up is also given corrected by the runs' own CPU seconds, as
-``bench_runner`` does). The overhead is also measured with the journal
-storage and with the shipped Wilcoxon racing (a report and a pruning check
-after every run).
+32 runs, and both worker counts run the same settings: the bench draws them
+once (Optuna's RandomSampler, seed 0, over the study's space) and enqueues
+them, so the speed-up compares the same work (each worker's own sampler would
+otherwise draw other settings, whose ACO runs differ in cost). The speed-up
+is also given corrected by the runs' own CPU seconds, as ``bench_runner``
+does. The overhead is measured on a sampled study (sampler included), on the
+enqueued ones, with the journal storage and with the shipped Wilcoxon racing
+(a report and a pruning check after every run).
 
 - trials per minute: over the span from the first trial's start to the last
   trial's end (steady state), and over the whole command (start-up and
@@ -57,6 +59,40 @@ QUIET_LOAD = 1.0
 
 #: the command's account of its workers' CPU (mwt.tuning.task.TuneSummary.text)
 CPU_LINE = re.compile(r"workers: ([0-9.]+) s CPU in trials, ([0-9.]+) s of it in the solver")
+
+
+def _settings(n: int) -> list[dict[str, Any]]:
+    """``n`` settings of the study's space, drawn by Optuna's RandomSampler (seed 0)."""
+    import optuna
+    from hydra import compose, initialize_config_dir
+
+    from mwt.runner.config import CONF_DIR
+    from mwt.tuning.config import register_configs
+    from mwt.tuning.setup import prepare
+
+    register_configs()
+    conf = initialize_config_dir(str(CONF_DIR), version_base="1.3")
+    with tempfile.TemporaryDirectory() as tmp, conf:
+        space = prepare(compose("tuning", overrides=[*STUDY, f"base={tmp}"])).space
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    for _ in range(n):
+        trial = study.ask()
+        space.suggest(trial)
+        study.tell(trial, 0.0)
+    return [dict(t.params) for t in study.trials]
+
+
+def _enqueue(settings: list[dict[str, Any]]) -> str:
+    """The Hydra override that enqueues ``settings``."""
+
+    def value(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        return f"'{v}'" if isinstance(v, str) else repr(v)
+
+    entries = ("{" + ",".join(f"{k}:{value(v)}" for k, v in s.items()) + "}" for s in settings)
+    return "enqueue=[" + ",".join(entries) + "]"
 
 
 def _command(base: Path, name: str, trials: int, workers: int, extra: list[str]) -> list[str]:
@@ -134,11 +170,13 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
     trials = 4 if quick else 12
     load_before = os.getloadavg()[0]
     got: dict[int, list[dict[str, float]]] = {1: [], 2: []}
+    same = [*NO_PRUNER, _enqueue(_settings(trials))]
     with tempfile.TemporaryDirectory() as tmp:
         base = Path(tmp)
         for rep in range(repeats):  # interleaved, so that a burst of load hits both
             for workers in (1, 2):
-                got[workers].append(_measure(base, f"w{workers}r{rep}", trials, workers, NO_PRUNER))
+                got[workers].append(_measure(base, f"w{workers}r{rep}", trials, workers, same))
+        sampled = _measure(base, "sampled", trials, 1, NO_PRUNER)
         journal = _measure(base, "journal", trials, 1, [*NO_PRUNER, *JOURNAL])
         raced = _measure(base, "raced", trials, 1, [])  # the shipped Wilcoxon racing
     best = {w: max(v, key=lambda m: m["tpm"]) for w, v in got.items()}
@@ -167,7 +205,8 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
         rows.append(
             row(
                 f"{w} worker(s), SQLite: trials/min, first trial start to last end "
-                f"({trials} trials x 32 runs, pruner off; best of {repeats}: "
+                f"({trials} trials x 32 runs, the same enqueued settings, pruner off; "
+                f"best of {repeats}: "
                 f"{each(got[w], 'tpm', '{:.1f}')}; {load(got[w])})",
                 best[w]["tpm"],
                 "trials/min",
@@ -195,8 +234,9 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
             )
         )
     cases = [
-        ("1 worker, SQLite (the default storage), pruner off", got[1]),
-        ("2 workers, SQLite, pruner off", got[2]),
+        ("1 worker, SQLite (the default storage), pruner off", [sampled]),
+        ("1 worker, SQLite, pruner off, the enqueued settings (no sampling)", got[1]),
+        ("2 workers, SQLite, pruner off, the enqueued settings", got[2]),
         ("1 worker, journal storage, pruner off", [journal]),
         ("1 worker, SQLite, the shipped Wilcoxon racing (a report + check per run)", [raced]),
     ]

@@ -24,7 +24,7 @@
 //! the result is exactly the set of pairs passing the test (tested against a
 //! quadratic brute force), however coarse the bins.
 //!
-//! Why skipping is safe (the argument of Haas 2018, Sect. 3, for dead
+//! Why skipping is safe (the argument Haas 2018 makes for his dead
 //! sectors, here per bin): a witness seen at any time is a valid witness, so
 //! bins only ever die sooner with more of them; a skipped subtree or point
 //! lies beyond the radius already searched, in bins that are dead beyond

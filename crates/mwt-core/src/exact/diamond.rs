@@ -286,7 +286,8 @@ const SIDE_SPAN: u64 = (1u64 << 9) - 1;
 /// the bins, computed once from the cell's true angles [lo, hi]:
 /// - `mask`: the bins its directions meet (with a 1e-6 margin), `blo`/`bhi`
 ///   the first and last of them (unwrapped bin numbers, floor(angle / BIN_W));
-/// - `bin`: the bin holding all of them with `ANG_EPS` to spare, or `NO_BIN`;
+/// - `t0`, `t1`: the target bins (indices t) holding its directions, the
+///   bins of lo and hi (a cell is narrower than a bin), or `NO_BIN`;
 /// - the windows of target bins that a witness in the cell kills on its
 ///   left (`lf`, first index t, and `lsel`, the lane factors) and on its
 ///   right (`rf`, `rsel`), as in [`add_witness`].
@@ -295,7 +296,8 @@ struct CellBins {
     mask: u64,
     blo: i8,
     bhi: i8,
-    bin: u8,
+    t0: u8,
+    t1: u8,
     lf: u8,
     lsel: u8,
     rf: u8,
@@ -342,9 +344,11 @@ impl Bins {
                 let (lo, hi) = PseudoCells::bounds(c);
                 let blo = floor_i((lo - 1e-6) * INV_BIN_W);
                 let bhi = floor_i((hi + 1e-6) * INV_BIN_W);
-                let b = floor_i(lo * INV_BIN_W);
-                let inside =
-                    lo >= b as f64 * BIN_W + ANG_EPS && hi <= (b + 1) as f64 * BIN_W - ANG_EPS;
+                // The bins of lo and hi. Rounding of the floor at a bin
+                // boundary is harmless: a bin's kill distances hold on the
+                // bin widened by ANG_EPS (the windows keep that margin).
+                let (b0, b1) = (floor_i(lo * INV_BIN_W), floor_i(hi * INV_BIN_W));
+                let target = -T0 <= b0 && b1 <= T0 && b1 - b0 <= 1;
                 // Left: bins [b BIN_W, (b + 1) BIN_W] with b BIN_W >= hi - theta + eps
                 // and (b + 1) BIN_W <= lo - eps; beta_max = hi - b BIN_W.
                 let (lf, lsel) = window(
@@ -365,11 +369,8 @@ impl Bins {
                     mask: bin_span(lo, hi),
                     blo: blo as i8,
                     bhi: bhi as i8,
-                    bin: if inside {
-                        b.rem_euclid(BINS as i64) as u8
-                    } else {
-                        NO_BIN
-                    },
+                    t0: if target { (b0 + T0) as u8 } else { NO_BIN },
+                    t1: if target { (b1 + T0) as u8 } else { NO_BIN },
                     lf,
                     lsel,
                     rf,
@@ -684,10 +685,13 @@ impl Search<'_> {
             if (q.x, q.y) <= (p.x, p.y) {
                 continue;
             }
-            let b = cells[c as usize].bin;
-            if b != NO_BIN {
-                let t = tix(b as usize);
-                if r2 > sc.left[t].max(sc.right[t]) {
+            let cb = &cells[c as usize];
+            if cb.t0 != NO_BIN {
+                let (t0, t1) = (cb.t0 as usize, cb.t1 as usize);
+                let kill = sc.left[t0]
+                    .max(sc.right[t0])
+                    .max(sc.left[t1].max(sc.right[t1]));
+                if r2 > kill {
                     continue;
                 }
             }

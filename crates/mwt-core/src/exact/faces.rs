@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// One face of the skeleton (never the unbounded one).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Face {
     /// Boundary walks: vertex sequences with the face on the left; the
     /// boundary edges are consecutive pairs (cyclically).
@@ -97,15 +97,50 @@ impl UnionFind {
     }
 }
 
+/// The faces of the skeleton that need solving.
+#[derive(Debug, Clone, Default)]
+pub struct SkeletonFaces {
+    /// Every bounded face but the empty triangles, in the order they are
+    /// met in the numbering of `pts` (spatial when that is the tree order).
+    pub faces: Vec<Face>,
+    /// Indices into `faces` in the canonical order: by the key of the
+    /// face's first walk ([`Face::cycles`]), which depends on the input
+    /// numbering only.
+    pub canonical: Vec<u32>,
+    /// Bounded faces that are triangles (one walk of 3 corners, nothing
+    /// inside): nothing to solve.
+    pub triangles: usize,
+}
+
+/// Key of the half-edge u -> v in the input numbering `iu`, `iv`: the
+/// edge (min, max), then its direction. Before the faces ran in the tree
+/// numbering this was the order of the half-edge ids 2s, 2s + 1 over the
+/// sorted edge list s, so the walks, their order and the face order below
+/// are those of the input numbering, whatever numbering the points have.
+#[inline]
+fn half_edge_key(iu: u32, iv: u32) -> u128 {
+    (u128::from(iu.min(iv)) << 33) | (u128::from(iu.max(iv)) << 1) | u128::from(iu > iv)
+}
+
 /// The bounded faces of the skeleton `certain` (which contains the hull
 /// edges), with the possible edges `optional` assigned to them.
-/// `hull` is the ccw hull boundary (collinear points included).
+/// `hull` is the ccw hull boundary (collinear points included); `input[v]`
+/// is the input index of point v (faces, walks and lists are in the
+/// numbering of `pts`; their order and the walks' first corners follow the
+/// input numbering, as the tie rules of the DP and the branch and bound
+/// refer to it):
+///
+/// - each walk starts at its half-edge of smallest [`half_edge_key`];
+/// - a face's walks are sorted by the key of their first half-edge, its
+///   isolated points by input index, its possible edges by input edge;
+/// - [`SkeletonFaces::canonical`] sorts the faces by their first walk's key.
 pub fn skeleton_faces(
     pts: &[Point],
     certain: &[Edge],
     optional: &[Edge],
     hull: &[usize],
-) -> Result<Vec<Face>, String> {
+    input: &[u32],
+) -> Result<SkeletonFaces, String> {
     let n = pts.len();
     // Outgoing half-edges per vertex, ccw. Half-edge 2s = a->b, 2s+1 = b->a.
     let head = |h: usize| -> usize {
@@ -133,6 +168,7 @@ pub fn skeleton_faces(
             out[slot] = 2 * id + usize::from(certain[id].a() != v); // the half-edge leaving v
         }
     }
+    drop(inc);
     // Each vertex's half-edges in ccw order (the rows sorted in parallel),
     // and the position of each half-edge in its tail's list.
     {
@@ -148,10 +184,10 @@ pub fn skeleton_faces(
             row.sort_by(|&h1, &h2| cmp_angle(pts[v], pts[head(h1)], pts[head(h2)]));
         });
     }
-    let mut pos = vec![0usize; 2 * certain.len()];
+    let mut pos = vec![0u32; 2 * certain.len()];
     for v in 0..n {
         for (k, &h) in out[out_start[v]..out_start[v + 1]].iter().enumerate() {
-            pos[h] = k;
+            pos[h] = k as u32;
         }
     }
     let row = |v: usize| &out[out_start[v]..out_start[v + 1]];
@@ -160,65 +196,71 @@ pub fn skeleton_faces(
         let twin = h ^ 1;
         let v = head(h);
         let r = row(v);
-        r[(pos[twin] + r.len() - 1) % r.len()]
+        r[(pos[twin] as usize + r.len() - 1) % r.len()]
     };
-    // Union-find nodes: half-edges, then one node per point (isolated points).
+    // The boundary walks, each from its half-edge of smallest key: walk c
+    // is walk_items[walk_start[c]..walk_start[c + 1]] (half-edges).
     let nh = 2 * certain.len();
-    let mut uf = UnionFind((0..(nh + n) as u32).collect());
     let mut cycle_of = vec![u32::MAX; nh];
-    let mut cycles: Vec<Vec<usize>> = Vec::new();
+    let mut walk_start: Vec<usize> = vec![0];
+    let mut walk_items: Vec<usize> = Vec::with_capacity(nh);
     for h0 in 0..nh {
         if cycle_of[h0] != u32::MAX {
             continue;
         }
-        let id = cycles.len() as u32;
-        let mut c = Vec::new();
+        let id = walk_start.len() as u32 - 1;
+        let from = walk_items.len();
         let mut h = h0;
+        let mut best = (u128::MAX, from);
         loop {
             cycle_of[h] = id;
-            c.push(h);
-            uf.union(h0, h);
+            let key = half_edge_key(input[tail(h)], input[head(h)]);
+            if key < best.0 {
+                best = (key, walk_items.len());
+            }
+            walk_items.push(h);
             h = next(h);
             if h == h0 {
                 break;
             }
-            if c.len() > nh {
+            if walk_items.len() - from > nh {
                 return Err("skeleton face walk does not close".into());
             }
         }
-        cycles.push(c);
+        walk_items[from..].rotate_left(best.1 - from);
+        walk_start.push(walk_items.len());
     }
-    // The corner (half-edge) of vertex u through which edge u->t leaves.
+    let walks = walk_start.len() - 1;
+    // Union-find nodes: walks, then one node per point (isolated points).
+    let mut uf = UnionFind((0..(walks + n) as u32).collect());
+    // The node (walk of the corner) of vertex u through which edge u->t leaves.
     let corner = |u: usize, t: usize| -> usize {
         let r = row(u);
         if r.is_empty() {
-            return nh + u;
+            return walks + u;
         }
         if r.len() == 1 {
-            return r[0];
+            return cycle_of[r[0]] as usize;
         }
         for k in 0..r.len() {
             let a = pts[head(r[k])];
             let b = pts[head(r[(k + 1) % r.len()])];
             if in_ccw_sector(pts[u], a, b, pts[t]) {
-                return r[k];
+                return cycle_of[r[k]] as usize;
             }
         }
-        r[0]
+        cycle_of[r[0]] as usize
     };
     // The corners of the possible edges (in parallel), then their unions.
-    let corners: Vec<(usize, usize)> = optional
+    let opt_node: Vec<(u32, u32)> = optional
         .par_iter()
         .with_min_len(1024)
-        .map(|e| (corner(e.a(), e.b()), corner(e.b(), e.a())))
+        .map(|e| (corner(e.a(), e.b()) as u32, corner(e.b(), e.a()) as u32))
         .collect();
-    let mut opt_node = Vec::with_capacity(optional.len());
-    for &(cu, cv) in &corners {
-        uf.union(cu, cv);
-        opt_node.push(cu);
+    for &(cu, cv) in &opt_node {
+        uf.union(cu as usize, cv as usize);
     }
-    drop(corners);
-    // The unbounded face: the cycle of hull[1] -> hull[0].
+    // The unbounded face: the walk of hull[1] -> hull[0].
     let outer_root = {
         let (a, b) = (hull[1], hull[0]);
         let h = row(a)
@@ -226,11 +268,29 @@ pub fn skeleton_faces(
             .copied()
             .find(|&h| head(h) == b)
             .ok_or("hull edge missing from the skeleton")?;
-        uf.find(h)
+        uf.find(cycle_of[h] as usize)
     };
-    // Face number per union-find root, in the order the roots are first met.
-    let mut face_of_root = vec![u32::MAX; nh + n];
+    // Per root, the members: 1 for a walk of 3 corners, 2 for anything
+    // else, so a face is an empty triangle iff its count is 1.
+    let root_of: Vec<u32> = (0..walks + n).map(|x| uf.find(x) as u32).collect();
+    drop(uf);
+    let mut members = vec![0u32; walks + n];
+    for c in 0..walks {
+        let len = walk_start[c + 1] - walk_start[c];
+        members[root_of[c] as usize] += if len == 3 { 1 } else { 2 };
+    }
+    for v in 0..n {
+        if out_start[v] == out_start[v + 1] {
+            members[root_of[walks + v] as usize] += 2;
+        }
+    }
+    for &(cu, _) in &opt_node {
+        members[root_of[cu as usize] as usize] += 2;
+    }
+    // Face number per root, in the order the roots are first met.
+    let mut face_of_root = vec![u32::MAX; walks + n];
     let mut faces: Vec<Face> = Vec::new();
+    let mut triangles = 0;
     let mut get = |root: usize, faces: &mut Vec<Face>| -> usize {
         if face_of_root[root] == u32::MAX {
             face_of_root[root] = faces.len() as u32;
@@ -238,36 +298,219 @@ pub fn skeleton_faces(
         }
         face_of_root[root] as usize
     };
-    for c in &cycles {
-        let root = uf.find(c[0]);
+    for c in 0..walks {
+        let root = root_of[c] as usize;
         if root == outer_root {
             continue;
         }
+        if members[root] == 1 {
+            triangles += 1;
+            continue;
+        }
         let f = get(root, &mut faces);
+        let walk = &walk_items[walk_start[c]..walk_start[c + 1]];
         faces[f]
             .cycles
-            .push(c.iter().map(|&h| tail(h) as u32).collect());
+            .push(walk.iter().map(|&h| tail(h) as u32).collect());
     }
+    drop((walk_items, walk_start, cycle_of));
     for v in 0..n {
         if out_start[v] == out_start[v + 1] {
-            let root = uf.find(nh + v);
+            let root = root_of[walks + v] as usize;
             if root == outer_root {
-                return Err(format!("point {v} is outside the hull"));
+                return Err(format!("point {} is outside the hull", input[v]));
             }
             let f = get(root, &mut faces);
             faces[f].isolated.push(v as u32);
         }
     }
     for (k, e) in optional.iter().enumerate() {
-        let root = uf.find(opt_node[k]);
+        let root = root_of[opt_node[k].0 as usize] as usize;
         if root == outer_root {
             return Err(format!(
                 "possible edge ({}, {}) lies outside the hull",
-                e.0, e.1
+                input[e.a()],
+                input[e.b()]
             ));
         }
         let f = get(root, &mut faces);
         faces[f].optional.push(*e);
     }
-    Ok(faces)
+    // The canonical order of each face's lists (see above).
+    let key_of_walk = |w: &[u32]| half_edge_key(input[w[0] as usize], input[w[1] as usize]);
+    let in_edge = |e: &Edge| Edge::new(input[e.a()], input[e.b()]);
+    faces.par_iter_mut().with_min_len(256).for_each(|f| {
+        if f.cycles.len() > 1 {
+            f.cycles.sort_by_key(|w| key_of_walk(w));
+        }
+        if f.isolated.len() > 1 {
+            f.isolated.sort_by_key(|&v| input[v as usize]);
+        }
+        if f.optional.len() > 1 {
+            f.optional.sort_by_key(in_edge);
+        }
+    });
+    let mut canonical: Vec<u32> = (0..faces.len() as u32).collect();
+    canonical.par_sort_by_cached_key(|&f| {
+        faces[f as usize]
+            .cycles
+            .first()
+            .map_or(u128::MAX, |w| key_of_walk(w))
+    });
+    Ok(SkeletonFaces {
+        faces,
+        canonical,
+        triangles,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::holes::solve_face_with_holes;
+    use crate::exact::polygon_dp::triangulate_walk;
+    use crate::geometry::hull::convex_hull;
+    use crate::geometry::points::PointSet;
+    use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+    use crate::geometry::weight::Weight;
+    use crate::test_support::{lattice, uniform};
+    use crate::triangulation::delaunay::delaunay;
+    use rand::{seq::SliceRandom, Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// A skeleton on `ps`: the hull and a random part of the Delaunay edges
+    /// as certain edges (so some faces have holes and isolated points), and
+    /// as possible edges every other segment that meets no certain edge.
+    fn skeleton(ps: &PointSet, keep: f64, seed: u64) -> (Vec<Edge>, Vec<Edge>, Vec<usize>) {
+        let pts = ps.points();
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let hull = convex_hull(ps);
+        let mut certain: Vec<Edge> = (0..hull.len())
+            .map(|i| Edge::new(hull[i] as u32, hull[(i + 1) % hull.len()] as u32))
+            .collect();
+        // Points 3, 10, 17, ... off the hull lose all their edges (isolated).
+        let isolated = |v: usize| v % 7 == 3 && !hull.contains(&v);
+        certain.extend(
+            delaunay(ps)
+                .unwrap()
+                .into_iter()
+                .filter(|e| !isolated(e.a()) && !isolated(e.b()))
+                .filter(|_| rng.random::<f64>() < keep),
+        );
+        certain.sort_unstable();
+        certain.dedup();
+        let n = pts.len() as u32;
+        let conflict = |e: Edge, f: Edge| {
+            segments_conflict(
+                (e.a(), pts[e.a()]),
+                (e.b(), pts[e.b()]),
+                (f.a(), pts[f.a()]),
+                (f.b(), pts[f.b()]),
+            )
+        };
+        let optional = (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| Edge(a, b)))
+            .filter(|e| certain.binary_search(e).is_err())
+            .filter(|e| {
+                !(0..pts.len()).any(|k| {
+                    k != e.a()
+                        && k != e.b()
+                        && point_in_segment_interior(pts[e.a()], pts[e.b()], pts[k])
+                })
+            })
+            .filter(|&e| certain.iter().all(|&f| !conflict(e, f)))
+            .collect();
+        (certain, optional, hull)
+    }
+
+    /// The faces and their solutions, in the input numbering, listed in the
+    /// canonical order, computed with the points renumbered by `perm`
+    /// (point k of the new numbering is input point perm[k]).
+    fn faces_renumbered(
+        ps: &PointSet,
+        (certain, optional, hull): &(Vec<Edge>, Vec<Edge>, Vec<usize>),
+        perm: &[u32],
+    ) -> (usize, Vec<(Face, Vec<Edge>)>) {
+        let pts = ps.points();
+        let mut rank = vec![0u32; perm.len()];
+        for (k, &i) in perm.iter().enumerate() {
+            rank[i as usize] = k as u32;
+        }
+        let to_new = |e: &Edge| Edge::new(rank[e.a()], rank[e.b()]);
+        let to_input = |e: &Edge| Edge::new(perm[e.a()], perm[e.b()]);
+        let qts: Vec<Point> = perm.iter().map(|&i| pts[i as usize]).collect();
+        let mut c2: Vec<Edge> = certain.iter().map(to_new).collect();
+        let mut o2: Vec<Edge> = optional.iter().map(to_new).collect();
+        c2.sort_unstable();
+        o2.sort_unstable();
+        let h2: Vec<usize> = hull.iter().map(|&v| rank[v] as usize).collect();
+        let sf = skeleton_faces(&qts, &c2, &o2, &h2, perm).unwrap();
+        assert_eq!(sf.canonical.len(), sf.faces.len());
+        let solved = sf
+            .canonical
+            .iter()
+            .map(|&k| {
+                let f = &sf.faces[k as usize];
+                let mut sol: Vec<Edge> = if f.is_simple() {
+                    triangulate_walk(&qts, &f.cycles[0], &f.optional, Weight::Euclidean)
+                        .unwrap()
+                        .1
+                } else {
+                    solve_face_with_holes(&qts, perm, f, Weight::Euclidean, None)
+                        .unwrap()
+                        .edges
+                };
+                sol = sol.iter().map(to_input).collect();
+                sol.sort_unstable();
+                let face = Face {
+                    cycles: f
+                        .cycles
+                        .iter()
+                        .map(|w| w.iter().map(|&v| perm[v as usize]).collect())
+                        .collect(),
+                    isolated: f.isolated.iter().map(|&v| perm[v as usize]).collect(),
+                    optional: f.optional.iter().map(to_input).collect(),
+                };
+                (face, sol)
+            })
+            .collect();
+        (sf.triangles, solved)
+    }
+
+    /// The faces, their lists, the walks' first corners, their order and
+    /// the solutions of the DP and the branch and bound (ties included: the
+    /// lattice has many equally heavy diagonals) are those of the input
+    /// numbering, whatever numbering the points are processed in.
+    #[test]
+    fn faces_and_their_solutions_do_not_depend_on_the_numbering() {
+        for (ps, keep) in [(lattice(6), 0.75), (uniform(40, 3), 0.6)] {
+            let n = ps.len();
+            let sk = skeleton(&ps, keep, 5);
+            let identity: Vec<u32> = (0..n as u32).collect();
+            let (tri, base) = faces_renumbered(&ps, &sk, &identity);
+            assert!(
+                base.iter().any(|(f, _)| !f.is_simple()),
+                "no face with holes"
+            );
+            assert!(base.iter().any(|(f, _)| f.is_simple()), "no simple face");
+            // Walks start at their smallest half-edge, faces in that order.
+            let key = |w: &[u32]| half_edge_key(w[0], w[1]);
+            for (f, _) in &base {
+                for w in &f.cycles {
+                    let k = w.len();
+                    assert!((0..k).all(|i| key(w) <= half_edge_key(w[i], w[(i + 1) % k])));
+                }
+            }
+            assert!(base
+                .windows(2)
+                .all(|p| key(&p[0].0.cycles[0]) < key(&p[1].0.cycles[0])));
+            for seed in 0..3 {
+                let mut perm = identity.clone();
+                perm.shuffle(&mut Pcg64::seed_from_u64(seed));
+                let (tri2, other) = faces_renumbered(&ps, &sk, &perm);
+                assert_eq!(tri, tri2);
+                assert_eq!(base, other, "numbering {seed}");
+            }
+        }
+    }
 }

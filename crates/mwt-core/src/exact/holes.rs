@@ -12,6 +12,10 @@
 //! weight fixed so far plus the lightest possible edges still needed (by
 //! Euler's formula), is not below the best triangulation found.
 //!
+//! Every tie rule (the component with the fewest bridges, the order of
+//! equally heavy bridges) refers to the input numbering, so the answer does
+//! not depend on the numbering of the points.
+//!
 //! With a deadline the search stops early and reports the best triangulation
 //! and the smallest lower bound over the branches left unexplored.
 
@@ -42,6 +46,8 @@ pub struct FaceSolution {
 
 struct Search<'a> {
     pts: &'a [Point],
+    /// Input index of each point (the bridges' tie rule refers to it).
+    input: &'a [u32],
     w: Weight,
     deadline: Option<Instant>,
     best: Option<(Dd, Vec<Edge>)>,
@@ -52,9 +58,12 @@ struct Search<'a> {
     pruned: usize,
 }
 
-/// Solve a face with several boundary components exactly (or until `deadline`).
+/// Solve a face with several boundary components exactly (or until
+/// `deadline`). The face is in the numbering of `pts`; `input[v]` is the
+/// input index of point v (the edges returned are in the numbering of `pts`).
 pub fn solve_face_with_holes(
     pts: &[Point],
+    input: &[u32],
     face: &Face,
     w: Weight,
     deadline: Option<Instant>,
@@ -63,6 +72,7 @@ pub fn solve_face_with_holes(
     comps.extend(face.isolated.iter().map(|&v| vec![v]));
     let mut s = Search {
         pts,
+        input,
         w,
         deadline,
         best: None,
@@ -187,7 +197,9 @@ impl Search<'_> {
                 ca != cb && (ca == a || cb == a)
             })
             .collect();
-        bridges.sort_by(|x, y| x.1.cmp_tol(y.1).then(x.0.cmp(&y.0)));
+        // By weight, ties by input edge (whatever the numbering of `pts`).
+        let in_edge = |e: Edge| Edge::new(self.input[e.a()], self.input[e.b()]);
+        bridges.sort_by(|x, y| x.1.cmp_tol(y.1).then(in_edge(x.0).cmp(&in_edge(y.0))));
         let mut excluded: Vec<Edge> = Vec::new();
         for (b, wb) in bridges {
             let (u, v) = if label[&b.0] == a {

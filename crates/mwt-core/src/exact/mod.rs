@@ -131,40 +131,59 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     }
     let sk = lmt_skeleton::lmt_skeleton(spts, &g, &tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
-    let to_input = |e: usize| Edge::new(order[g.edges[e].a()], order[g.edges[e].b()]);
-    let mut certain: Vec<Edge> = (0..g.edges.len())
-        .filter(|&e| sk.certain[e])
-        .map(to_input)
+    // The skeleton in the tree numbering (sorted: g.edges is), for the
+    // faces, and in the input numbering, for the result.
+    let alive_t: Vec<Edge> = g
+        .edges
+        .par_iter()
+        .enumerate()
+        .filter(|&(e, _)| sk.alive[e] && !sk.certain[e])
+        .map(|(_, &e)| e)
         .collect();
-    let mut optional: Vec<Edge> = (0..g.edges.len())
-        .filter(|&e| sk.alive[e] && !sk.certain[e])
-        .map(to_input)
+    let certain_t: Vec<Edge> = g
+        .edges
+        .par_iter()
+        .enumerate()
+        .filter(|&(e, _)| sk.certain[e])
+        .map(|(_, &e)| e)
+        .collect();
+    let mut certain: Vec<Edge> = certain_t
+        .par_iter()
+        .map(|e| Edge::new(order[e.a()], order[e.b()]))
         .collect();
     certain.par_sort_unstable();
-    optional.par_sort_unstable();
-    cert.alive_edges = certain.len() + optional.len();
+    cert.alive_edges = certain.len() + alive_t.len();
     cert.skeleton_edges = certain.len();
-    drop((tris, g, grid));
-    // The certificate check below runs in the tree order too (locality).
+    drop((tris, g, grid, sk));
+    // The faces and the certificate check run in the tree order too (locality).
     let KdTree {
         pts: spts, order, ..
     } = tree;
     let t3 = Instant::now();
 
-    let faces =
-        faces::skeleton_faces(pts, &certain, &optional, &hull).map_err(MwtError::Invalid)?;
+    let sf = faces::skeleton_faces(&spts, &certain_t, &alive_t, &hull_t, &order)
+        .map_err(MwtError::Invalid)?;
+    drop((certain_t, alive_t));
     let mut edges = certain.clone();
-    let mut lower = precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
     let mut optimal = true;
-    // The faces are independent: solved in parallel, combined in face order
-    // (so the sums, the edge list and the first error are as sequentially).
-    let solved: Vec<MwtResult<FaceResult>> = faces
+    if sf.triangles > 0 {
+        cert.largest_face = 3;
+        cert.triangle_faces = sf.triangles;
+    }
+    // The faces are independent: solved in parallel in the spatial order,
+    // combined in the canonical order (so the sums, the statistics and the
+    // first error are as in the input numbering, sequentially).
+    let mut solved: Vec<Option<MwtResult<FaceResult>>> = sf
+        .faces
         .par_iter()
         .with_min_len(64)
-        .map(|f| solve_face(pts, f, w, deadline))
+        .map(|f| Some(solve_face(&spts, &order, f, w, deadline)))
         .collect();
-    for (f, res) in faces.iter().zip(solved) {
-        match res? {
+    // Lower-bound terms per face, in the canonical order.
+    let mut face_lower: Vec<Dd> = Vec::new();
+    for &k in &sf.canonical {
+        let f = &sf.faces[k as usize];
+        match solved[k as usize].take().expect("each face once")? {
             FaceResult::Triangle => {
                 cert.largest_face = cert.largest_face.max(3);
                 cert.triangle_faces += 1;
@@ -172,7 +191,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
             FaceResult::Simple(dw, diags) => {
                 cert.largest_face = cert.largest_face.max(f.cycles[0].len());
                 cert.simple_faces += 1;
-                lower = lower.add(dw);
+                face_lower.push(dw);
                 edges.extend(diags);
             }
             FaceResult::Holes(sol) => {
@@ -187,26 +206,42 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
                     sol.optimal,
                 ));
                 optimal &= sol.optimal;
-                lower = lower.add(sol.lower_bound);
+                face_lower.push(sol.lower_bound);
                 edges.extend(sol.edges);
             }
         }
     }
+    drop((solved, sf));
     let t4 = Instant::now();
     edges.par_sort_unstable();
     let expected = 3 * n - 3 - hull.len();
     // A set property, checked in the tree's spatial order (no two edges
     // crossing is independent of the numbering); messages name input indices.
-    let tedges: Vec<Edge> = edges
+    // Sorted in the tree numbering, so the crossing test walks the edges
+    // in spatial order (cache locality).
+    let mut tedges: Vec<Edge> = edges
         .par_iter()
         .map(|e| Edge::new(rank[e.a()], rank[e.b()]))
         .collect();
+    tedges.par_sort_unstable();
     let grid = RangeGrid::new(&spts, 1.0);
     certificate::check_triangulation(&spts, &tedges, expected, &grid)
         .map_err(|k| certificate_error(k, &tedges, &order, expected))?;
     drop((tedges, grid, spts, order, rank));
     let weight = total_weight(pts, &edges, w);
-    let lb = lower.to_f64().min(weight);
+    // The lower bound (needed only when a face was not solved to the end):
+    // the skeleton, then the faces, summed in the input order.
+    let lb = if optimal {
+        weight
+    } else {
+        let skeleton =
+            precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
+        face_lower
+            .iter()
+            .fold(skeleton, |acc, &x| acc.add(x))
+            .to_f64()
+            .min(weight)
+    };
     cert.optimal = optimal;
     cert.weight = weight;
     cert.lower_bound = if optimal { weight } else { lb };
@@ -255,12 +290,16 @@ enum FaceResult {
     Holes(holes::FaceSolution),
 }
 
+/// Solve face `f` (in the numbering of `pts`; `input[v]` is the input index
+/// of point v); the edges returned are in the input numbering.
 fn solve_face(
     pts: &[crate::geometry::points::Point],
+    input: &[u32],
     f: &faces::Face,
     w: Weight,
     deadline: Option<Instant>,
 ) -> MwtResult<FaceResult> {
+    let to_input = |e: Edge| Edge::new(input[e.a()], input[e.b()]);
     if f.is_simple() {
         let walk = &f.cycles[0];
         if walk.len() == 3 {
@@ -274,15 +313,20 @@ fn solve_face(
                     f.optional.len()
                 ))
             })?;
-        Ok(FaceResult::Simple(dw, diags))
+        Ok(FaceResult::Simple(
+            dw,
+            diags.into_iter().map(to_input).collect(),
+        ))
     } else {
-        let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
-            MwtError::Invalid(format!(
+        let mut sol =
+            holes::solve_face_with_holes(pts, input, f, w, deadline).ok_or_else(|| {
+                MwtError::Invalid(format!(
                 "no triangulation of a face with {} boundary components from its {} possible edges",
                 f.cycles.len() + f.isolated.len(),
                 f.optional.len()
             ))
-        })?;
+            })?;
+        sol.edges.iter_mut().for_each(|e| *e = to_input(*e));
         Ok(FaceResult::Holes(sol))
     }
 }

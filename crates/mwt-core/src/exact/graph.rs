@@ -34,6 +34,13 @@ impl CandidateGraph {
     pub fn neighbours(&self, u: usize) -> &[(u32, u32)] {
         &self.adj[self.start[u] as usize..self.start[u + 1] as usize]
     }
+    /// Frees the adjacency rows (most of the memory), keeping `edges`:
+    /// afterwards only `edges` may be used ([`Self::neighbours`] and
+    /// [`Self::edge_id`] panic).
+    pub fn release_rows(&mut self) {
+        self.start = Vec::new();
+        self.adj = Vec::new();
+    }
     /// Id of edge (u, v), if it is a candidate.
     #[inline]
     pub fn edge_id(&self, u: usize, v: usize) -> Option<u32> {

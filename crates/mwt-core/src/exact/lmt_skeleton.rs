@@ -38,10 +38,12 @@ pub struct Skeleton {
 
 /// Run the elimination loop to its fixed point, then find the certain edges.
 /// `fixed[e]` marks edges that are never eliminated (the convex hull edges).
+/// The triangles are dropped before the crossing test (memory peak); of `g`
+/// only the edge list is used.
 pub fn lmt_skeleton(
     pts: &[Point],
     g: &CandidateGraph,
-    tris: &EmptyTriangles,
+    tris: EmptyTriangles,
     fixed: &[bool],
     grid: &RangeGrid,
 ) -> Skeleton {
@@ -78,7 +80,7 @@ pub fn lmt_skeleton(
                 if sp != u64::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
                     return 0;
                 }
-                match find_support(pts, g, tris, &alive, e, left) {
+                match find_support(pts, g, &tris, &alive, e, left) {
                     Some((t1, t2)) => {
                         let v = u64::from(t1) << 32 | u64::from(t2);
                         support[e].store(v, AtomicOrdering::Relaxed);
@@ -126,8 +128,18 @@ pub fn lmt_skeleton(
                 a
             });
         next.par_sort_unstable();
+        if std::env::var_os("MWT_STAGES").is_some() {
+            eprintln!(
+                "round {} done {} dead {} next {}",
+                round.len(),
+                done,
+                dead.len(),
+                next.len()
+            );
+        }
         round = next;
     }
+    drop((tris, queued, support));
     let certain = uncrossed(pts, &g.edges, &alive, grid);
     Skeleton {
         alive,

@@ -113,7 +113,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
     let grid = RangeGrid::new(spts, 1.0);
-    let g = graph::CandidateGraph::new(n, cand);
+    let mut g = graph::CandidateGraph::new(n, cand);
     let tris = empty_triangles::EmptyTriangles::build(&tree, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
@@ -129,7 +129,9 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         })?;
         fixed[id as usize] = true;
     }
-    let sk = lmt_skeleton::lmt_skeleton(spts, &g, &tris, &fixed, &grid);
+    // The skeleton needs the edge list only (memory peak).
+    g.release_rows();
+    let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
     // The skeleton in the tree numbering (sorted: g.edges is), for the
     // faces, and in the input numbering, for the result.
@@ -154,7 +156,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     certain.par_sort_unstable();
     cert.alive_edges = certain.len() + alive_t.len();
     cert.skeleton_edges = certain.len();
-    drop((tris, g, grid, sk));
+    drop((g, grid, sk));
     // The faces and the certificate check run in the tree order too (locality).
     let KdTree {
         pts: spts, order, ..

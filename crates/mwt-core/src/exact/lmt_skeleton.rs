@@ -57,6 +57,8 @@ pub fn lmt_skeleton(
     let tri_alive = |alive: &[bool], t: u32| -> bool {
         tris.sides(t as usize).iter().all(|&s| alive[s as usize])
     };
+    // Does the support `sp` (left << 32 | right) use triangle `t`?
+    let uses = |sp: u64, t: u32| sp == u64::MAX || (sp >> 32) as u32 == t || sp as u32 == t;
     let mut checks = 0usize;
     // Rounds: every queued edge is checked against the alive set at the
     // start of the round (in parallel), then the unsupported ones are
@@ -101,7 +103,10 @@ pub fn lmt_skeleton(
         for &e in &dead {
             alive[e as usize] = false;
         }
-        // The other sides of the dead edges' triangles, each queued once.
+        // The other sides of the dead edges' triangles whose cached support
+        // uses that triangle, each queued once: every alive edge has a
+        // support after the first round, and it stays valid until one of
+        // its two triangles dies, i.e. until a side of one of them dies.
         let alive = &alive;
         let mut next: Vec<u32> = dead
             .par_iter()
@@ -113,6 +118,7 @@ pub fn lmt_skeleton(
                             let su = s as usize;
                             if alive[su]
                                 && !fixed[su]
+                                && uses(support[su].load(AtomicOrdering::Relaxed), t)
                                 && !queued[su].load(AtomicOrdering::Relaxed)
                                 && !queued[su].swap(true, AtomicOrdering::Relaxed)
                             {
@@ -198,6 +204,16 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
     !convex || d_ab <= r.dist2(s) * (1.0 + 1e-12)
 }
 
+/// An alive edge for the crossing test: its ends (indices and points) and
+/// its grid cell rectangle, in one record (one memory access per pair).
+#[derive(Clone, Copy)]
+struct Segment {
+    p: Point,
+    q: Point,
+    ends: [u32; 2],
+    rect: [u32; 4],
+}
+
 /// `certain[e]`: alive and crossed by no other alive edge. Segment grid:
 /// every alive edge is registered in the cells under its bounding box; a
 /// pair of edges is tested once, from its smaller index, in the lowest cell
@@ -205,60 +221,60 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
 /// the cell of a coordinate is monotone in it, so their cell ranges overlap).
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
     let m = edges.len();
-    let nc = grid.nx * grid.ny;
-    // Alive edges, compacted: index k <-> edge ids[k], cell rectangle rect[k].
-    let ids: Vec<u32> = (0..m as u32).filter(|&e| alive[e as usize]).collect();
-    let rect: Vec<[u32; 4]> = ids
+    // Alive edges, compacted: index k <-> edge ids[k].
+    let ids: Vec<u32> = (0..m as u32)
+        .into_par_iter()
+        .filter(|&e| alive[e as usize])
+        .collect();
+    let segs: Vec<Segment> = ids
         .par_iter()
         .with_min_len(4096)
-        .map(|&e| cell_rect(pts, grid, &edges[e as usize]))
+        .map(|&e| {
+            let e = edges[e as usize];
+            Segment {
+                p: pts[e.a()],
+                q: pts[e.b()],
+                ends: [e.0, e.1],
+                rect: cell_rect(pts, grid, &e),
+            }
+        })
         .collect();
-    let mut start = vec![0u32; nc + 1];
-    for r in &rect {
-        for_each_cell_in(grid, r, |c| start[c + 1] += 1);
-    }
-    for c in 0..nc {
-        start[c + 1] += start[c];
-    }
-    let mut fill: Vec<u32> = start[..nc].to_vec();
-    let mut items = vec![0u32; start[nc] as usize];
-    for (k, r) in rect.iter().enumerate() {
-        for_each_cell_in(grid, r, |c| {
-            items[fill[c] as usize] = k as u32;
-            fill[c] += 1;
-        });
-    }
-    drop(fill);
+    let (start, items) = cell_lists(grid, &segs);
     // Each cell list is increasing in k. Pairs (k, j), j > k, in parallel
     // over k; a crossing marks both (the marks are a set: deterministic).
     let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
-    (0..ids.len())
-        .into_par_iter()
+    segs.par_iter()
+        .enumerate()
         .with_min_len(1024)
-        .for_each(|k| {
-            let r = rect[k];
-            let e = edges[ids[k] as usize];
-            let (p, q) = (pts[e.a()], pts[e.b()]);
+        .for_each(|(k, sk)| {
+            let r = sk.rect;
+            let (p, q) = (sk.p, sk.q);
+            let (lx, hx, ly, hy) = (p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y));
             for iy in r[2]..=r[3] {
                 for ix in r[0]..=r[1] {
                     let c = iy as usize * grid.nx + ix as usize;
                     let cell = &items[start[c] as usize..start[c + 1] as usize];
                     let from = cell.partition_point(|&j| j as usize <= k);
                     for &j in &cell[from..] {
-                        let s = rect[j as usize];
+                        let sj = &segs[j as usize];
+                        let s = sj.rect;
                         if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
                             continue; // tested in another cell
                         }
-                        let o = edges[ids[j as usize] as usize];
-                        let (u, v) = (pts[o.a()], pts[o.b()]);
-                        if p.x.max(q.x) < u.x.min(v.x)
-                            || u.x.max(v.x) < p.x.min(q.x)
-                            || p.y.max(q.y) < u.y.min(v.y)
-                            || u.y.max(v.y) < p.y.min(q.y)
+                        let (u, v) = (sj.p, sj.q);
+                        if hx < u.x.min(v.x)
+                            || u.x.max(v.x) < lx
+                            || hy < u.y.min(v.y)
+                            || u.y.max(v.y) < ly
                         {
                             continue; // disjoint boxes: disjoint segments
                         }
-                        let rel = segment_relation((e.a(), p), (e.b(), q), (o.a(), u), (o.b(), v));
+                        let rel = segment_relation(
+                            (sk.ends[0] as usize, p),
+                            (sk.ends[1] as usize, q),
+                            (sj.ends[0] as usize, u),
+                            (sj.ends[1] as usize, v),
+                        );
                         if matches!(
                             rel,
                             SegmentRelation::ProperCrossing | SegmentRelation::Touching
@@ -270,11 +286,84 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid
                 }
             }
         });
+    drop(segs);
     let mut certain = vec![false; m];
     for (k, &e) in ids.iter().enumerate() {
         certain[e as usize] = !crossed[k].load(AtomicOrdering::Relaxed);
     }
     certain
+}
+
+/// The segments of each grid cell (compressed rows `start`, `items`), each
+/// list increasing. Built in parallel over bands of grid rows: each band
+/// counts and fills only its own cells, scanning all segments in order.
+fn cell_lists(grid: &RangeGrid, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
+    let nc = grid.nx * grid.ny;
+    let bands = rayon::current_num_threads().clamp(1, grid.ny);
+    let band_rows = grid.ny.div_ceil(bands);
+    let rows_of = |b: usize| (b * band_rows).min(grid.ny)..((b + 1) * band_rows).min(grid.ny);
+    // Per band: its cells' counts (offset within the band).
+    let mut start = vec![0u32; nc + 1];
+    {
+        let mut chunks: Vec<&mut [u32]> = start[1..].chunks_mut(band_rows * grid.nx).collect();
+        chunks.par_iter_mut().enumerate().for_each(|(b, cnt)| {
+            let rows = rows_of(b);
+            let c0 = rows.start * grid.nx;
+            for sg in segs {
+                let r = &sg.rect;
+                let (y0, y1) = (
+                    (r[2] as usize).max(rows.start),
+                    (r[3] as usize + 1).min(rows.end),
+                );
+                for iy in y0..y1 {
+                    for ix in r[0] as usize..=r[1] as usize {
+                        cnt[iy * grid.nx + ix - c0] += 1;
+                    }
+                }
+            }
+        });
+    }
+    for c in 0..nc {
+        start[c + 1] += start[c];
+    }
+    let mut items = vec![0u32; start[nc] as usize];
+    {
+        // The bands' item ranges are disjoint and consecutive.
+        let mut rest = &mut items[..];
+        let mut parts: Vec<(usize, &mut [u32])> = Vec::with_capacity(bands);
+        for b in 0..bands {
+            let rows = rows_of(b);
+            let len = (start[rows.end * grid.nx] - start[rows.start * grid.nx]) as usize;
+            let (part, tail) = rest.split_at_mut(len);
+            parts.push((b, part));
+            rest = tail;
+        }
+        let start = &start;
+        parts.par_iter_mut().for_each(|(b, part)| {
+            let rows = rows_of(*b);
+            let base = start[rows.start * grid.nx];
+            let mut fill: Vec<u32> = start[rows.start * grid.nx..rows.end * grid.nx]
+                .iter()
+                .map(|&s| s - base)
+                .collect();
+            let c0 = rows.start * grid.nx;
+            for (k, sg) in segs.iter().enumerate() {
+                let r = &sg.rect;
+                let (y0, y1) = (
+                    (r[2] as usize).max(rows.start),
+                    (r[3] as usize + 1).min(rows.end),
+                );
+                for iy in y0..y1 {
+                    for ix in r[0] as usize..=r[1] as usize {
+                        let f = &mut fill[iy * grid.nx + ix - c0];
+                        part[*f as usize] = k as u32;
+                        *f += 1;
+                    }
+                }
+            }
+        });
+    }
+    (start, items)
 }
 
 /// The grid cells under the bounding box of segment `e`: [x0, x1, y0, y1].
@@ -287,14 +376,4 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
         grid.iy(p.y.min(q.y)) as u32,
         grid.iy(p.y.max(q.y)) as u32,
     ]
-}
-
-/// Calls `f` with every grid cell of the rectangle `r` ([`cell_rect`]).
-#[inline]
-fn for_each_cell_in(grid: &RangeGrid, r: &[u32; 4], mut f: impl FnMut(usize)) {
-    for iy in r[2] as usize..=r[3] as usize {
-        for ix in r[0] as usize..=r[1] as usize {
-            f(iy * grid.nx + ix);
-        }
-    }
 }

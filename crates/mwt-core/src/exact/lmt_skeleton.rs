@@ -377,3 +377,58 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
         grid.iy(p.y.max(q.y)) as u32,
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::{lattice, uniform};
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The segment grid finds exactly the alive edges that no other alive
+    /// edge crosses or touches (against all pairs), for 1 to 3 threads (the
+    /// cell lists are built in bands of grid rows, one per thread).
+    #[test]
+    fn uncrossed_equals_all_pairs_for_any_thread_count() {
+        for (ps, seed) in [(uniform(80, 1), 1u64), (lattice(7), 2)] {
+            let pts = ps.points();
+            let n = pts.len() as u32;
+            let mut rng = Pcg64::seed_from_u64(seed);
+            let edges: Vec<Edge> = (0..n)
+                .flat_map(|a| (a + 1..n).map(move |b| Edge(a, b)))
+                .filter(|_| rng.random::<f64>() < 0.15)
+                .collect();
+            let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
+            let meets = |e: Edge, f: Edge| {
+                matches!(
+                    segment_relation(
+                        (e.a(), pts[e.a()]),
+                        (e.b(), pts[e.b()]),
+                        (f.a(), pts[f.a()]),
+                        (f.b(), pts[f.b()]),
+                    ),
+                    SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                )
+            };
+            let expected: Vec<bool> = (0..edges.len())
+                .map(|i| {
+                    alive[i]
+                        && (0..edges.len())
+                            .all(|j| j == i || !alive[j] || !meets(edges[i], edges[j]))
+                })
+                .collect();
+            assert!(
+                expected.iter().any(|&c| c) && expected.iter().zip(&alive).any(|(&c, &a)| a && !c)
+            );
+            let grid = RangeGrid::new(pts, 1.0);
+            for threads in 1..=3 {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let got = pool.install(|| uncrossed(pts, &edges, &alive, &grid));
+                assert_eq!(got, expected, "{threads} threads");
+            }
+        }
+    }
+}

@@ -25,7 +25,7 @@ pub mod polygon_dp;
 pub mod precise;
 
 use crate::error::{MwtError, MwtResult};
-use crate::geometry::hull::convex_hull;
+use crate::geometry::hull;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Weight};
 use crate::index::range_grid::RangeGrid;
@@ -106,8 +106,13 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     for (k, &i) in order.iter().enumerate() {
         rank[i as usize] = k as u32;
     }
-    let hull = convex_hull(ps);
+    let hull = {
+        let mut idx: Vec<usize> = (0..n).collect();
+        idx.par_sort_unstable_by(|&i, &j| hull::lex_cmp(pts[i], pts[j]));
+        hull::hull_of_sorted(pts, &idx)
+    };
     let hull_t: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
+    drop(rank);
     let spts = &tree.pts;
     let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
@@ -165,38 +170,39 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
 
     let sf = faces::skeleton_faces(&spts, &certain_t, &alive_t, &hull_t, &order)
         .map_err(MwtError::Invalid)?;
-    drop((certain_t, alive_t));
-    let mut edges = certain.clone();
+    drop(alive_t);
     let mut optimal = true;
     if sf.triangles > 0 {
         cert.largest_face = 3;
         cert.triangle_faces = sf.triangles;
     }
-    // The faces are independent: solved in parallel in the spatial order,
-    // combined in the canonical order (so the sums, the statistics and the
-    // first error are as in the input numbering, sequentially).
-    let mut solved: Vec<Option<MwtResult<FaceResult>>> = sf
+    // The faces are independent: solved in parallel in the spatial order;
+    // the statistics, the lower-bound terms and the first error are taken
+    // in the canonical order (as in the input numbering, sequentially).
+    let solved: Vec<MwtResult<FaceResult>> = sf
         .faces
         .par_iter()
         .with_min_len(64)
-        .map(|f| Some(solve_face(&spts, &order, f, w, deadline)))
+        .map(|f| solve_face(&spts, &order, f, w, deadline))
         .collect();
-    // Lower-bound terms per face, in the canonical order.
     let mut face_lower: Vec<Dd> = Vec::new();
     for &k in &sf.canonical {
         let f = &sf.faces[k as usize];
-        match solved[k as usize].take().expect("each face once")? {
-            FaceResult::Triangle => {
+        match &solved[k as usize] {
+            Err(_) => {
+                let mut solved = solved;
+                return Err(solved.swap_remove(k as usize).err().expect("an error"));
+            }
+            Ok(FaceResult::Triangle) => {
                 cert.largest_face = cert.largest_face.max(3);
                 cert.triangle_faces += 1;
             }
-            FaceResult::Simple(dw, diags) => {
+            Ok(FaceResult::Simple(dw, _)) => {
                 cert.largest_face = cert.largest_face.max(f.cycles[0].len());
                 cert.simple_faces += 1;
-                face_lower.push(dw);
-                edges.extend(diags);
+                face_lower.push(*dw);
             }
-            FaceResult::Holes(sol) => {
+            Ok(FaceResult::Holes(sol)) => {
                 cert.nonsimple_faces += 1;
                 let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
                 cert.largest_face = cert.largest_face.max(size);
@@ -209,27 +215,34 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
                 ));
                 optimal &= sol.optimal;
                 face_lower.push(sol.lower_bound);
-                edges.extend(sol.edges);
             }
         }
     }
-    drop((solved, sf));
+    // The triangulation in the tree numbering: the skeleton (sorted), then
+    // the faces' edges in the spatial order (locality for the check).
+    let mut tedges = certain_t;
+    for res in solved {
+        match res {
+            Ok(FaceResult::Simple(_, diags)) => tedges.extend(diags),
+            Ok(FaceResult::Holes(sol)) => tedges.extend(sol.edges),
+            _ => {}
+        }
+    }
+    drop(sf);
     let t4 = Instant::now();
-    edges.par_sort_unstable();
     let expected = 3 * n - 3 - hull.len();
-    // A set property, checked in the tree's spatial order (no two edges
-    // crossing is independent of the numbering); messages name input indices.
-    // Sorted in the tree numbering, so the crossing test walks the edges
-    // in spatial order (cache locality).
-    let mut tedges: Vec<Edge> = edges
-        .par_iter()
-        .map(|e| Edge::new(rank[e.a()], rank[e.b()]))
-        .collect();
-    tedges.par_sort_unstable();
+    // A set property, checked in the tree numbering (no two edges crossing
+    // is independent of the numbering); messages name input indices. The
+    // result is these edges renumbered, so the check is a check of it.
     let grid = RangeGrid::new(&spts, 1.0);
     certificate::check_triangulation(&spts, &tedges, expected, &grid)
         .map_err(|k| certificate_error(k, &tedges, &order, expected))?;
-    drop((tedges, grid, spts, order, rank));
+    let mut edges: Vec<Edge> = tedges
+        .par_iter()
+        .map(|e| Edge::new(order[e.a()], order[e.b()]))
+        .collect();
+    edges.par_sort_unstable();
+    drop((tedges, grid, spts, order));
     let weight = total_weight(pts, &edges, w);
     // The lower bound (needed only when a face was not solved to the end):
     // the skeleton, then the faces, summed in the input order.
@@ -293,7 +306,8 @@ enum FaceResult {
 }
 
 /// Solve face `f` (in the numbering of `pts`; `input[v]` is the input index
-/// of point v); the edges returned are in the input numbering.
+/// of point v, for the tie rules); the edges returned are in the numbering
+/// of `pts`.
 fn solve_face(
     pts: &[crate::geometry::points::Point],
     input: &[u32],
@@ -301,7 +315,6 @@ fn solve_face(
     w: Weight,
     deadline: Option<Instant>,
 ) -> MwtResult<FaceResult> {
-    let to_input = |e: Edge| Edge::new(input[e.a()], input[e.b()]);
     if f.is_simple() {
         let walk = &f.cycles[0];
         if walk.len() == 3 {
@@ -315,20 +328,15 @@ fn solve_face(
                     f.optional.len()
                 ))
             })?;
-        Ok(FaceResult::Simple(
-            dw,
-            diags.into_iter().map(to_input).collect(),
-        ))
+        Ok(FaceResult::Simple(dw, diags))
     } else {
-        let mut sol =
-            holes::solve_face_with_holes(pts, input, f, w, deadline).ok_or_else(|| {
-                MwtError::Invalid(format!(
+        let sol = holes::solve_face_with_holes(pts, input, f, w, deadline).ok_or_else(|| {
+            MwtError::Invalid(format!(
                 "no triangulation of a face with {} boundary components from its {} possible edges",
                 f.cycles.len() + f.isolated.len(),
                 f.optional.len()
             ))
-            })?;
-        sol.edges.iter_mut().for_each(|e| *e = to_input(*e));
+        })?;
         Ok(FaceResult::Holes(sol))
     }
 }

@@ -15,17 +15,25 @@ pub fn convex_hull(ps: &PointSet) -> Vec<usize> {
 
 /// As [`convex_hull`], on raw points (no duplicates, not all collinear).
 pub fn hull_of(pts: &[Point]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..pts.len()).collect();
+    idx.sort_by(|&i, &j| lex_cmp(pts[i], pts[j]));
+    hull_of_sorted(pts, &idx)
+}
+
+/// Lexicographic order of points (x, then y): the order [`hull_of_sorted`] wants.
+#[inline]
+pub fn lex_cmp(p: Point, q: Point) -> Ordering {
+    p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+}
+
+/// As [`hull_of`], given `idx`: all point indices sorted by [`lex_cmp`]
+/// (callers may sort them in parallel).
+pub fn hull_of_sorted(pts: &[Point], idx: &[usize]) -> Vec<usize> {
     let n = pts.len();
-    let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&i, &j| {
-        pts[i]
-            .x
-            .total_cmp(&pts[j].x)
-            .then(pts[i].y.total_cmp(&pts[j].y))
-    });
+    debug_assert_eq!(idx.len(), n);
     // Lower chain: pop only on a strict right turn, so collinear points stay.
     let mut lower: Vec<usize> = Vec::with_capacity(n);
-    for &i in &idx {
+    for &i in idx {
         while lower.len() >= 2
             && orient(
                 pts[lower[lower.len() - 2]],

@@ -204,29 +204,98 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
     !convex || d_ab <= r.dist2(s) * (1.0 + 1e-12)
 }
 
-/// An alive edge for the crossing test: its ends (indices and points) and
-/// its grid cell rectangle, in one record (one memory access per pair).
+/// An alive edge for the crossing test: its ends (indices and points), its
+/// level and its cell rectangle at that level, in one record (one memory
+/// access per pair).
 #[derive(Clone, Copy)]
 struct Segment {
     p: Point,
     q: Point,
     ends: [u32; 2],
+    /// Cells [x0, x1, y0, y1] under the box at level `level`.
     rect: [u32; 4],
+    level: u32,
 }
 
-/// `certain[e]`: alive and crossed by no other alive edge. Segment grid:
-/// every alive edge is registered in the cells under its bounding box; a
-/// pair of edges is tested once, from its smaller index, in the lowest cell
-/// common to both boxes (two segments that meet have overlapping boxes, and
-/// the cell of a coordinate is monotone in it, so their cell ranges overlap).
+/// A segment at level l spans at most this many cells per axis there.
+const LEVEL_SPAN: u32 = 4;
+
+/// The length-graded segment grid: level l has cells 2^l times the base
+/// grid's (cell (ix, iy) of the base grid is (ix >> l, iy >> l) at level l),
+/// and each segment is registered at the lowest level where its box spans
+/// at most [`LEVEL_SPAN`] cells per axis, so long segments (between
+/// clusters) occupy a few coarse cells instead of many fine ones.
+struct Levels {
+    /// Cells per row at each level.
+    nx: Vec<usize>,
+    /// Index of each level's first cell in the cell lists.
+    first: Vec<usize>,
+}
+
+impl Levels {
+    /// The levels over `grid`; only the base level if not `graded`.
+    fn new(grid: &RangeGrid, graded: bool) -> Self {
+        let (mut nx, mut ny, mut first) = (vec![grid.nx], vec![grid.ny], vec![0]);
+        while graded && (nx[nx.len() - 1] > 1 || ny[ny.len() - 1] > 1) {
+            let l = nx.len();
+            first.push(first[l - 1] + nx[l - 1] * ny[l - 1]);
+            nx.push(nx[l - 1].div_ceil(2));
+            ny.push(ny[l - 1].div_ceil(2));
+        }
+        let l = nx.len();
+        first.push(first[l - 1] + nx[l - 1] * ny[l - 1]);
+        Levels { nx, first }
+    }
+    fn cells(&self) -> usize {
+        self.first[self.nx.len()]
+    }
+    /// The level of a segment with base cells `r`, and its cells there.
+    fn place(&self, r: [u32; 4]) -> (u32, [u32; 4]) {
+        let mut l = 0;
+        loop {
+            let s = r.map(|c| c >> l);
+            if (s[1] - s[0] < LEVEL_SPAN && s[3] - s[2] < LEVEL_SPAN) || l + 1 == self.nx.len() {
+                return (l as u32, s);
+            }
+            l += 1;
+        }
+    }
+}
+
+/// `certain[e]`: alive and crossed by no other alive edge. Length-graded
+/// segment grid ([`Levels`]): every alive edge is registered in the cells
+/// under its bounding box at its level. A segment k meets the segments j of
+/// its own level with j > k and all segments of the levels above it, in the
+/// cells of that level under its box; a pair is tested once, in the lowest
+/// cell common to both boxes at the higher of the two levels (two segments
+/// that meet have overlapping boxes, and the cell of a coordinate is
+/// monotone in it, so their cell ranges overlap).
+///
+/// The levels are used only when the base grid alone would register more
+/// than [`GRADED_FROM`] cells per segment on average (long segments, as
+/// between clusters); otherwise (uniform points) one level is faster.
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
+    uncrossed_in(pts, edges, alive, grid, None)
+}
+
+/// Mean base-grid cells per segment above which [`uncrossed`] grades.
+const GRADED_FROM: u64 = 16;
+
+/// [`uncrossed`], with the choice of levels forced by `graded` if given.
+fn uncrossed_in(
+    pts: &[Point],
+    edges: &[Edge],
+    alive: &[bool],
+    grid: &RangeGrid,
+    graded: Option<bool>,
+) -> Vec<bool> {
     let m = edges.len();
     // Alive edges, compacted: index k <-> edge ids[k].
     let ids: Vec<u32> = (0..m as u32)
         .into_par_iter()
         .filter(|&e| alive[e as usize])
         .collect();
-    let segs: Vec<Segment> = ids
+    let mut segs: Vec<Segment> = ids
         .par_iter()
         .with_min_len(4096)
         .map(|&e| {
@@ -236,51 +305,78 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid
                 q: pts[e.b()],
                 ends: [e.0, e.1],
                 rect: cell_rect(pts, grid, &e),
+                level: 0,
             }
         })
         .collect();
-    let (start, items) = cell_lists(grid, &segs);
-    // Each cell list is increasing in k. Pairs (k, j), j > k, in parallel
-    // over k; a crossing marks both (the marks are a set: deterministic).
+    let graded = graded.unwrap_or_else(|| {
+        let area = |r: [u32; 4]| u64::from(r[1] - r[0] + 1) * u64::from(r[3] - r[2] + 1);
+        let cells: u64 = segs.par_iter().map(|sg| area(sg.rect)).sum();
+        cells > GRADED_FROM * segs.len() as u64
+    });
+    let levels = Levels::new(grid, graded);
+    if graded {
+        segs.par_iter_mut().with_min_len(4096).for_each(|sg| {
+            (sg.level, sg.rect) = levels.place(sg.rect);
+        });
+    }
+    // The levels that hold segments (the others are skipped).
+    let mut used = vec![false; levels.nx.len()];
+    for sg in &segs {
+        used[sg.level as usize] = true;
+    }
+    let (start, items) = cell_lists(&levels, &segs);
+    // Each cell list is increasing in k. Pairs in parallel over k; a
+    // crossing marks both (the marks are a set: deterministic).
     let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
     segs.par_iter()
         .enumerate()
         .with_min_len(1024)
         .for_each(|(k, sk)| {
-            let r = sk.rect;
             let (p, q) = (sk.p, sk.q);
             let (lx, hx, ly, hy) = (p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y));
-            for iy in r[2]..=r[3] {
-                for ix in r[0]..=r[1] {
-                    let c = iy as usize * grid.nx + ix as usize;
-                    let cell = &items[start[c] as usize..start[c + 1] as usize];
-                    let from = cell.partition_point(|&j| j as usize <= k);
-                    for &j in &cell[from..] {
-                        let sj = &segs[j as usize];
-                        let s = sj.rect;
-                        if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
-                            continue; // tested in another cell
-                        }
-                        let (u, v) = (sj.p, sj.q);
-                        if hx < u.x.min(v.x)
-                            || u.x.max(v.x) < lx
-                            || hy < u.y.min(v.y)
-                            || u.y.max(v.y) < ly
-                        {
-                            continue; // disjoint boxes: disjoint segments
-                        }
-                        let rel = segment_relation(
-                            (sk.ends[0] as usize, p),
-                            (sk.ends[1] as usize, q),
-                            (sj.ends[0] as usize, u),
-                            (sj.ends[1] as usize, v),
-                        );
-                        if matches!(
-                            rel,
-                            SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                        ) {
-                            crossed[k].store(true, AtomicOrdering::Relaxed);
-                            crossed[j as usize].store(true, AtomicOrdering::Relaxed);
+            for l in sk.level as usize..levels.nx.len() {
+                if !used[l] {
+                    continue;
+                }
+                let shift = l as u32 - sk.level;
+                let r = sk.rect.map(|c| c >> shift);
+                for iy in r[2]..=r[3] {
+                    for ix in r[0]..=r[1] {
+                        let c = levels.first[l] + iy as usize * levels.nx[l] + ix as usize;
+                        let cell = &items[start[c] as usize..start[c + 1] as usize];
+                        let from = if shift == 0 {
+                            cell.partition_point(|&j| j as usize <= k)
+                        } else {
+                            0
+                        };
+                        for &j in &cell[from..] {
+                            let sj = &segs[j as usize];
+                            let s = sj.rect;
+                            if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
+                                continue; // tested in another cell
+                            }
+                            let (u, v) = (sj.p, sj.q);
+                            if hx < u.x.min(v.x)
+                                || u.x.max(v.x) < lx
+                                || hy < u.y.min(v.y)
+                                || u.y.max(v.y) < ly
+                            {
+                                continue; // disjoint boxes: disjoint segments
+                            }
+                            let rel = segment_relation(
+                                (sk.ends[0] as usize, p),
+                                (sk.ends[1] as usize, q),
+                                (sj.ends[0] as usize, u),
+                                (sj.ends[1] as usize, v),
+                            );
+                            if matches!(
+                                rel,
+                                SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                            ) {
+                                crossed[k].store(true, AtomicOrdering::Relaxed);
+                                crossed[j as usize].store(true, AtomicOrdering::Relaxed);
+                            }
                         }
                     }
                 }
@@ -294,35 +390,45 @@ pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid
     certain
 }
 
-/// The segments of each grid cell (compressed rows `start`, `items`), each
-/// list increasing. Built in parallel over bands of grid rows: each band
-/// counts and fills only its own cells, scanning all segments in order.
-fn cell_lists(grid: &RangeGrid, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
-    let nc = grid.nx * grid.ny;
-    let bands = rayon::current_num_threads().clamp(1, grid.ny);
-    let band_rows = grid.ny.div_ceil(bands);
-    let rows_of = |b: usize| (b * band_rows).min(grid.ny)..((b + 1) * band_rows).min(grid.ny);
-    // Per band: its cells' counts (offset within the band).
+/// The segments of each cell of every level (compressed rows `start`,
+/// `items`), each list increasing. Built in parallel over bands of cells:
+/// each band counts and fills only its own cells, scanning all segments in
+/// order (a segment's cells in one row of its level are consecutive).
+fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
+    let nc = levels.cells();
+    let bands = rayon::current_num_threads().clamp(1, nc.max(1));
+    let band = nc.div_ceil(bands).max(1);
+    // Calls f(first, last) for the runs of cells (global indices, inclusive)
+    // of segment `sg` within [lo, hi).
+    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize)| {
+        let l = sg.level as usize;
+        let r = sg.rect;
+        for iy in r[2] as usize..=r[3] as usize {
+            let row = levels.first[l] + iy * levels.nx[l];
+            let (a, b) = (
+                (row + r[0] as usize).max(lo),
+                (row + r[1] as usize + 1).min(hi),
+            );
+            if a < b {
+                f(a, b);
+            }
+        }
+    };
     let mut start = vec![0u32; nc + 1];
-    {
-        let mut chunks: Vec<&mut [u32]> = start[1..].chunks_mut(band_rows * grid.nx).collect();
-        chunks.par_iter_mut().enumerate().for_each(|(b, cnt)| {
-            let rows = rows_of(b);
-            let c0 = rows.start * grid.nx;
+    start[1..]
+        .par_chunks_mut(band)
+        .enumerate()
+        .for_each(|(b, cnt)| {
+            let lo = b * band;
+            let hi = lo + cnt.len();
             for sg in segs {
-                let r = &sg.rect;
-                let (y0, y1) = (
-                    (r[2] as usize).max(rows.start),
-                    (r[3] as usize + 1).min(rows.end),
-                );
-                for iy in y0..y1 {
-                    for ix in r[0] as usize..=r[1] as usize {
-                        cnt[iy * grid.nx + ix - c0] += 1;
+                runs(sg, lo, hi, &mut |a, z| {
+                    for c in &mut cnt[a - lo..z - lo] {
+                        *c += 1;
                     }
-                }
+                });
             }
         });
-    }
     for c in 0..nc {
         start[c + 1] += start[c];
     }
@@ -330,36 +436,26 @@ fn cell_lists(grid: &RangeGrid, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
     {
         // The bands' item ranges are disjoint and consecutive.
         let mut rest = &mut items[..];
-        let mut parts: Vec<(usize, &mut [u32])> = Vec::with_capacity(bands);
-        for b in 0..bands {
-            let rows = rows_of(b);
-            let len = (start[rows.end * grid.nx] - start[rows.start * grid.nx]) as usize;
-            let (part, tail) = rest.split_at_mut(len);
-            parts.push((b, part));
+        let mut parts: Vec<(usize, &mut [u32])> = Vec::new();
+        for lo in (0..nc).step_by(band) {
+            let hi = (lo + band).min(nc);
+            let (part, tail) = rest.split_at_mut((start[hi] - start[lo]) as usize);
+            parts.push((lo, part));
             rest = tail;
         }
         let start = &start;
-        parts.par_iter_mut().for_each(|(b, part)| {
-            let rows = rows_of(*b);
-            let base = start[rows.start * grid.nx];
-            let mut fill: Vec<u32> = start[rows.start * grid.nx..rows.end * grid.nx]
-                .iter()
-                .map(|&s| s - base)
-                .collect();
-            let c0 = rows.start * grid.nx;
+        parts.par_iter_mut().for_each(|(lo, part)| {
+            let lo = *lo;
+            let hi = (lo + band).min(nc);
+            let base = start[lo];
+            let mut fill: Vec<u32> = start[lo..hi].iter().map(|&s| s - base).collect();
             for (k, sg) in segs.iter().enumerate() {
-                let r = &sg.rect;
-                let (y0, y1) = (
-                    (r[2] as usize).max(rows.start),
-                    (r[3] as usize + 1).min(rows.end),
-                );
-                for iy in y0..y1 {
-                    for ix in r[0] as usize..=r[1] as usize {
-                        let f = &mut fill[iy * grid.nx + ix - c0];
+                runs(sg, lo, hi, &mut |a, z| {
+                    for f in &mut fill[a - lo..z - lo] {
                         part[*f as usize] = k as u32;
                         *f += 1;
                     }
-                }
+                });
             }
         });
     }
@@ -381,6 +477,7 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::points::PointSet;
     use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
@@ -390,7 +487,20 @@ mod tests {
     /// cell lists are built in bands of grid rows, one per thread).
     #[test]
     fn uncrossed_equals_all_pairs_for_any_thread_count() {
-        for (ps, seed) in [(uniform(80, 1), 1u64), (lattice(7), 2)] {
+        // Two tight clusters far apart: long edges between them (levels).
+        let clusters = PointSet::new(
+            (0..90)
+                .map(|i| {
+                    let (c, t) = ((i % 2) as f64 * 1000.0, i as f64 * 0.7);
+                    Point::new(
+                        c + t.cos() * (1.0 + i as f64 * 0.05),
+                        c + t.sin() * (1.0 + i as f64 * 0.05),
+                    )
+                })
+                .collect(),
+        )
+        .unwrap();
+        for (ps, seed) in [(uniform(80, 1), 1u64), (lattice(7), 2), (clusters, 3)] {
             let pts = ps.points();
             let n = pts.len() as u32;
             let mut rng = Pcg64::seed_from_u64(seed);
@@ -426,8 +536,10 @@ mod tests {
                     .num_threads(threads)
                     .build()
                     .unwrap();
-                let got = pool.install(|| uncrossed(pts, &edges, &alive, &grid));
-                assert_eq!(got, expected, "{threads} threads");
+                for graded in [None, Some(false), Some(true)] {
+                    let got = pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded));
+                    assert_eq!(got, expected, "{threads} threads, graded {graded:?}");
+                }
             }
         }
     }

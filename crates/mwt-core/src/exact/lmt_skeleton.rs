@@ -335,10 +335,8 @@ fn uncrossed_in(
         .for_each(|(k, sk)| {
             let (p, q) = (sk.p, sk.q);
             let (lx, hx, ly, hy) = (p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y));
-            for l in sk.level as usize..levels.nx.len() {
-                if !used[l] {
-                    continue;
-                }
+            let levels_up = used.iter().enumerate().skip(sk.level as usize);
+            for l in levels_up.filter(|&(_, &u)| u).map(|(l, _)| l) {
                 let shift = l as u32 - sk.level;
                 let r = sk.rect.map(|c| c >> shift);
                 for iy in r[2]..=r[3] {

@@ -140,7 +140,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     cert.lmt_checks = sk.checks;
     // The skeleton in the tree numbering (sorted: g.edges is), for the
     // faces, and in the input numbering, for the result.
-    let alive_t: Vec<Edge> = g
+    let optional_t: Vec<Edge> = g
         .edges
         .par_iter()
         .enumerate()
@@ -159,7 +159,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         .map(|e| Edge::new(order[e.a()], order[e.b()]))
         .collect();
     certain.par_sort_unstable();
-    cert.alive_edges = certain.len() + alive_t.len();
+    cert.alive_edges = certain.len() + optional_t.len();
     cert.skeleton_edges = certain.len();
     drop((g, grid, sk));
     // The faces and the certificate check run in the tree order too (locality).
@@ -168,9 +168,9 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     } = tree;
     let t3 = Instant::now();
 
-    let sf = faces::skeleton_faces(&spts, &certain_t, &alive_t, &hull_t, &order)
+    let sf = faces::skeleton_faces(&spts, &certain_t, &optional_t, &hull_t, &order)
         .map_err(MwtError::Invalid)?;
-    drop(alive_t);
+    drop(optional_t);
     let mut optimal = true;
     if sf.triangles > 0 {
         cert.largest_face = 3;

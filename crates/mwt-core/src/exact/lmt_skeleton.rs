@@ -38,10 +38,12 @@ pub struct Skeleton {
 
 /// Run the elimination loop to its fixed point, then find the certain edges.
 /// `fixed[e]` marks edges that are never eliminated (the convex hull edges).
+/// The triangles are dropped before the crossing test (memory peak); of `g`
+/// only the edge list is used.
 pub fn lmt_skeleton(
     pts: &[Point],
     g: &CandidateGraph,
-    tris: &EmptyTriangles,
+    tris: EmptyTriangles,
     fixed: &[bool],
     grid: &RangeGrid,
 ) -> Skeleton {
@@ -55,6 +57,8 @@ pub fn lmt_skeleton(
     let tri_alive = |alive: &[bool], t: u32| -> bool {
         tris.sides(t as usize).iter().all(|&s| alive[s as usize])
     };
+    // Does the support `sp` (left << 32 | right) use triangle `t`?
+    let uses = |sp: u64, t: u32| sp == u64::MAX || (sp >> 32) as u32 == t || sp as u32 == t;
     let mut checks = 0usize;
     // Rounds: every queued edge is checked against the alive set at the
     // start of the round (in parallel), then the unsupported ones are
@@ -78,7 +82,7 @@ pub fn lmt_skeleton(
                 if sp != u64::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
                     return 0;
                 }
-                match find_support(pts, g, tris, &alive, e, left) {
+                match find_support(pts, g, &tris, &alive, e, left) {
                     Some((t1, t2)) => {
                         let v = u64::from(t1) << 32 | u64::from(t2);
                         support[e].store(v, AtomicOrdering::Relaxed);
@@ -99,7 +103,10 @@ pub fn lmt_skeleton(
         for &e in &dead {
             alive[e as usize] = false;
         }
-        // The other sides of the dead edges' triangles, each queued once.
+        // The other sides of the dead edges' triangles whose cached support
+        // uses that triangle, each queued once: every alive edge has a
+        // support after the first round, and it stays valid until one of
+        // its two triangles dies, i.e. until a side of one of them dies.
         let alive = &alive;
         let mut next: Vec<u32> = dead
             .par_iter()
@@ -111,6 +118,7 @@ pub fn lmt_skeleton(
                             let su = s as usize;
                             if alive[su]
                                 && !fixed[su]
+                                && uses(support[su].load(AtomicOrdering::Relaxed), t)
                                 && !queued[su].load(AtomicOrdering::Relaxed)
                                 && !queued[su].swap(true, AtomicOrdering::Relaxed)
                             {
@@ -126,8 +134,18 @@ pub fn lmt_skeleton(
                 a
             });
         next.par_sort_unstable();
+        if std::env::var_os("MWT_STAGES").is_some() {
+            eprintln!(
+                "round {} done {} dead {} next {}",
+                round.len(),
+                done,
+                dead.len(),
+                next.len()
+            );
+        }
         round = next;
     }
+    drop((tris, queued, support));
     let certain = uncrossed(pts, &g.edges, &alive, grid);
     Skeleton {
         alive,
@@ -186,83 +204,260 @@ fn locally_minimal(a: Point, b: Point, r: Point, s: Point, d_ab: f64) -> bool {
     !convex || d_ab <= r.dist2(s) * (1.0 + 1e-12)
 }
 
-/// `certain[e]`: alive and crossed by no other alive edge. Segment grid:
-/// every alive edge is registered in the cells under its bounding box; a
-/// pair of edges is tested once, from its smaller index, in the lowest cell
-/// common to both boxes (two segments that meet have overlapping boxes, and
-/// the cell of a coordinate is monotone in it, so their cell ranges overlap).
+/// An alive edge for the crossing test: its ends (indices and points), its
+/// level and its cell rectangle at that level, in one record (one memory
+/// access per pair).
+#[derive(Clone, Copy)]
+struct Segment {
+    p: Point,
+    q: Point,
+    ends: [u32; 2],
+    /// Cells [x0, x1, y0, y1] under the box at level `level`.
+    rect: [u32; 4],
+    level: u32,
+}
+
+/// A segment at level l spans at most this many cells per axis there.
+const LEVEL_SPAN: u32 = 4;
+
+/// The length-graded segment grid: level l has cells 2^l times the base
+/// grid's (cell (ix, iy) of the base grid is (ix >> l, iy >> l) at level l),
+/// and each segment is registered at the lowest level where its box spans
+/// at most [`LEVEL_SPAN`] cells per axis, so long segments (between
+/// clusters) occupy a few coarse cells instead of many fine ones.
+struct Levels {
+    /// Cells per row at each level.
+    nx: Vec<usize>,
+    /// Index of each level's first cell in the cell lists.
+    first: Vec<usize>,
+}
+
+impl Levels {
+    /// The levels over `grid`; only the base level if not `graded`.
+    fn new(grid: &RangeGrid, graded: bool) -> Self {
+        let (mut nx, mut ny, mut first) = (vec![grid.nx], vec![grid.ny], vec![0]);
+        while graded && (nx[nx.len() - 1] > 1 || ny[ny.len() - 1] > 1) {
+            let l = nx.len();
+            first.push(first[l - 1] + nx[l - 1] * ny[l - 1]);
+            nx.push(nx[l - 1].div_ceil(2));
+            ny.push(ny[l - 1].div_ceil(2));
+        }
+        let l = nx.len();
+        first.push(first[l - 1] + nx[l - 1] * ny[l - 1]);
+        Levels { nx, first }
+    }
+    fn cells(&self) -> usize {
+        self.first[self.nx.len()]
+    }
+    /// The level of a segment with base cells `r`, and its cells there.
+    fn place(&self, r: [u32; 4]) -> (u32, [u32; 4]) {
+        let mut l = 0;
+        loop {
+            let s = r.map(|c| c >> l);
+            if (s[1] - s[0] < LEVEL_SPAN && s[3] - s[2] < LEVEL_SPAN) || l + 1 == self.nx.len() {
+                return (l as u32, s);
+            }
+            l += 1;
+        }
+    }
+}
+
+/// `certain[e]`: alive and crossed by no other alive edge. Length-graded
+/// segment grid ([`Levels`]): every alive edge is registered in the cells
+/// under its bounding box at its level. A segment k meets the segments j of
+/// its own level with j > k and all segments of the levels above it, in the
+/// cells of that level under its box; a pair is tested once, in the lowest
+/// cell common to both boxes at the higher of the two levels (two segments
+/// that meet have overlapping boxes, and the cell of a coordinate is
+/// monotone in it, so their cell ranges overlap).
+///
+/// The levels are used only when the base grid alone would register more
+/// than [`GRADED_FROM`] cells per segment on average (long segments, as
+/// between clusters); otherwise (uniform points) one level is faster.
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
+    uncrossed_in(pts, edges, alive, grid, None)
+}
+
+/// Mean base-grid cells per segment above which [`uncrossed`] grades.
+const GRADED_FROM: u64 = 16;
+
+/// [`uncrossed`], with the choice of levels forced by `graded` if given.
+fn uncrossed_in(
+    pts: &[Point],
+    edges: &[Edge],
+    alive: &[bool],
+    grid: &RangeGrid,
+    graded: Option<bool>,
+) -> Vec<bool> {
     let m = edges.len();
-    let nc = grid.nx * grid.ny;
-    // Alive edges, compacted: index k <-> edge ids[k], cell rectangle rect[k].
-    let ids: Vec<u32> = (0..m as u32).filter(|&e| alive[e as usize]).collect();
-    let rect: Vec<[u32; 4]> = ids
+    // Alive edges, compacted: index k <-> edge ids[k].
+    let ids: Vec<u32> = (0..m as u32)
+        .into_par_iter()
+        .filter(|&e| alive[e as usize])
+        .collect();
+    let mut segs: Vec<Segment> = ids
         .par_iter()
         .with_min_len(4096)
-        .map(|&e| cell_rect(pts, grid, &edges[e as usize]))
+        .map(|&e| {
+            let e = edges[e as usize];
+            Segment {
+                p: pts[e.a()],
+                q: pts[e.b()],
+                ends: [e.0, e.1],
+                rect: cell_rect(pts, grid, &e),
+                level: 0,
+            }
+        })
         .collect();
-    let mut start = vec![0u32; nc + 1];
-    for r in &rect {
-        for_each_cell_in(grid, r, |c| start[c + 1] += 1);
-    }
-    for c in 0..nc {
-        start[c + 1] += start[c];
-    }
-    let mut fill: Vec<u32> = start[..nc].to_vec();
-    let mut items = vec![0u32; start[nc] as usize];
-    for (k, r) in rect.iter().enumerate() {
-        for_each_cell_in(grid, r, |c| {
-            items[fill[c] as usize] = k as u32;
-            fill[c] += 1;
+    let graded = graded.unwrap_or_else(|| {
+        let area = |r: [u32; 4]| u64::from(r[1] - r[0] + 1) * u64::from(r[3] - r[2] + 1);
+        let cells: u64 = segs.par_iter().map(|sg| area(sg.rect)).sum();
+        cells > GRADED_FROM * segs.len() as u64
+    });
+    let levels = Levels::new(grid, graded);
+    if graded {
+        segs.par_iter_mut().with_min_len(4096).for_each(|sg| {
+            (sg.level, sg.rect) = levels.place(sg.rect);
         });
     }
-    drop(fill);
-    // Each cell list is increasing in k. Pairs (k, j), j > k, in parallel
-    // over k; a crossing marks both (the marks are a set: deterministic).
+    // The levels that hold segments (the others are skipped).
+    let mut used = vec![false; levels.nx.len()];
+    for sg in &segs {
+        used[sg.level as usize] = true;
+    }
+    let (start, items) = cell_lists(&levels, &segs);
+    // Each cell list is increasing in k. Pairs in parallel over k; a
+    // crossing marks both (the marks are a set: deterministic).
     let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
-    (0..ids.len())
-        .into_par_iter()
+    segs.par_iter()
+        .enumerate()
         .with_min_len(1024)
-        .for_each(|k| {
-            let r = rect[k];
-            let e = edges[ids[k] as usize];
-            let (p, q) = (pts[e.a()], pts[e.b()]);
-            for iy in r[2]..=r[3] {
-                for ix in r[0]..=r[1] {
-                    let c = iy as usize * grid.nx + ix as usize;
-                    let cell = &items[start[c] as usize..start[c + 1] as usize];
-                    let from = cell.partition_point(|&j| j as usize <= k);
-                    for &j in &cell[from..] {
-                        let s = rect[j as usize];
-                        if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
-                            continue; // tested in another cell
-                        }
-                        let o = edges[ids[j as usize] as usize];
-                        let (u, v) = (pts[o.a()], pts[o.b()]);
-                        if p.x.max(q.x) < u.x.min(v.x)
-                            || u.x.max(v.x) < p.x.min(q.x)
-                            || p.y.max(q.y) < u.y.min(v.y)
-                            || u.y.max(v.y) < p.y.min(q.y)
-                        {
-                            continue; // disjoint boxes: disjoint segments
-                        }
-                        let rel = segment_relation((e.a(), p), (e.b(), q), (o.a(), u), (o.b(), v));
-                        if matches!(
-                            rel,
-                            SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                        ) {
-                            crossed[k].store(true, AtomicOrdering::Relaxed);
-                            crossed[j as usize].store(true, AtomicOrdering::Relaxed);
+        .for_each(|(k, sk)| {
+            let (p, q) = (sk.p, sk.q);
+            let (lx, hx, ly, hy) = (p.x.min(q.x), p.x.max(q.x), p.y.min(q.y), p.y.max(q.y));
+            let levels_up = used.iter().enumerate().skip(sk.level as usize);
+            for l in levels_up.filter(|&(_, &u)| u).map(|(l, _)| l) {
+                let shift = l as u32 - sk.level;
+                let r = sk.rect.map(|c| c >> shift);
+                for iy in r[2]..=r[3] {
+                    for ix in r[0]..=r[1] {
+                        let c = levels.first[l] + iy as usize * levels.nx[l] + ix as usize;
+                        let cell = &items[start[c] as usize..start[c + 1] as usize];
+                        let from = if shift == 0 {
+                            cell.partition_point(|&j| j as usize <= k)
+                        } else {
+                            0
+                        };
+                        for &j in &cell[from..] {
+                            let sj = &segs[j as usize];
+                            let s = sj.rect;
+                            if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
+                                continue; // tested in another cell
+                            }
+                            let (u, v) = (sj.p, sj.q);
+                            if hx < u.x.min(v.x)
+                                || u.x.max(v.x) < lx
+                                || hy < u.y.min(v.y)
+                                || u.y.max(v.y) < ly
+                            {
+                                continue; // disjoint boxes: disjoint segments
+                            }
+                            let rel = segment_relation(
+                                (sk.ends[0] as usize, p),
+                                (sk.ends[1] as usize, q),
+                                (sj.ends[0] as usize, u),
+                                (sj.ends[1] as usize, v),
+                            );
+                            if matches!(
+                                rel,
+                                SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                            ) {
+                                crossed[k].store(true, AtomicOrdering::Relaxed);
+                                crossed[j as usize].store(true, AtomicOrdering::Relaxed);
+                            }
                         }
                     }
                 }
             }
         });
+    drop(segs);
     let mut certain = vec![false; m];
     for (k, &e) in ids.iter().enumerate() {
         certain[e as usize] = !crossed[k].load(AtomicOrdering::Relaxed);
     }
     certain
+}
+
+/// The segments of each cell of every level (compressed rows `start`,
+/// `items`), each list increasing. Built in parallel over bands of cells:
+/// each band counts and fills only its own cells, scanning all segments in
+/// order (a segment's cells in one row of its level are consecutive).
+fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
+    let nc = levels.cells();
+    let bands = rayon::current_num_threads().clamp(1, nc.max(1));
+    let band = nc.div_ceil(bands).max(1);
+    // Calls f(first, last) for the runs of cells (global indices, inclusive)
+    // of segment `sg` within [lo, hi).
+    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize)| {
+        let l = sg.level as usize;
+        let r = sg.rect;
+        for iy in r[2] as usize..=r[3] as usize {
+            let row = levels.first[l] + iy * levels.nx[l];
+            let (a, b) = (
+                (row + r[0] as usize).max(lo),
+                (row + r[1] as usize + 1).min(hi),
+            );
+            if a < b {
+                f(a, b);
+            }
+        }
+    };
+    let mut start = vec![0u32; nc + 1];
+    start[1..]
+        .par_chunks_mut(band)
+        .enumerate()
+        .for_each(|(b, cnt)| {
+            let lo = b * band;
+            let hi = lo + cnt.len();
+            for sg in segs {
+                runs(sg, lo, hi, &mut |a, z| {
+                    for c in &mut cnt[a - lo..z - lo] {
+                        *c += 1;
+                    }
+                });
+            }
+        });
+    for c in 0..nc {
+        start[c + 1] += start[c];
+    }
+    let mut items = vec![0u32; start[nc] as usize];
+    {
+        // The bands' item ranges are disjoint and consecutive.
+        let mut rest = &mut items[..];
+        let mut parts: Vec<(usize, &mut [u32])> = Vec::new();
+        for lo in (0..nc).step_by(band) {
+            let hi = (lo + band).min(nc);
+            let (part, tail) = rest.split_at_mut((start[hi] - start[lo]) as usize);
+            parts.push((lo, part));
+            rest = tail;
+        }
+        let start = &start;
+        parts.par_iter_mut().for_each(|(lo, part)| {
+            let lo = *lo;
+            let hi = (lo + band).min(nc);
+            let base = start[lo];
+            let mut fill: Vec<u32> = start[lo..hi].iter().map(|&s| s - base).collect();
+            for (k, sg) in segs.iter().enumerate() {
+                runs(sg, lo, hi, &mut |a, z| {
+                    for f in &mut fill[a - lo..z - lo] {
+                        part[*f as usize] = k as u32;
+                        *f += 1;
+                    }
+                });
+            }
+        });
+    }
+    (start, items)
 }
 
 /// The grid cells under the bounding box of segment `e`: [x0, x1, y0, y1].
@@ -277,12 +472,73 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
     ]
 }
 
-/// Calls `f` with every grid cell of the rectangle `r` ([`cell_rect`]).
-#[inline]
-fn for_each_cell_in(grid: &RangeGrid, r: &[u32; 4], mut f: impl FnMut(usize)) {
-    for iy in r[2] as usize..=r[3] as usize {
-        for ix in r[0] as usize..=r[1] as usize {
-            f(iy * grid.nx + ix);
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::points::PointSet;
+    use crate::test_support::{lattice, uniform};
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The segment grid finds exactly the alive edges that no other alive
+    /// edge crosses or touches (against all pairs), for 1 to 3 threads (the
+    /// cell lists are built in bands of grid rows, one per thread).
+    #[test]
+    fn uncrossed_equals_all_pairs_for_any_thread_count() {
+        // Two tight clusters far apart: long edges between them (levels).
+        let clusters = PointSet::new(
+            (0..90)
+                .map(|i| {
+                    let (c, t) = ((i % 2) as f64 * 1000.0, i as f64 * 0.7);
+                    Point::new(
+                        c + t.cos() * (1.0 + i as f64 * 0.05),
+                        c + t.sin() * (1.0 + i as f64 * 0.05),
+                    )
+                })
+                .collect(),
+        )
+        .unwrap();
+        for (ps, seed) in [(uniform(80, 1), 1u64), (lattice(7), 2), (clusters, 3)] {
+            let pts = ps.points();
+            let n = pts.len() as u32;
+            let mut rng = Pcg64::seed_from_u64(seed);
+            let edges: Vec<Edge> = (0..n)
+                .flat_map(|a| (a + 1..n).map(move |b| Edge(a, b)))
+                .filter(|_| rng.random::<f64>() < 0.15)
+                .collect();
+            let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
+            let meets = |e: Edge, f: Edge| {
+                matches!(
+                    segment_relation(
+                        (e.a(), pts[e.a()]),
+                        (e.b(), pts[e.b()]),
+                        (f.a(), pts[f.a()]),
+                        (f.b(), pts[f.b()]),
+                    ),
+                    SegmentRelation::ProperCrossing | SegmentRelation::Touching
+                )
+            };
+            let expected: Vec<bool> = (0..edges.len())
+                .map(|i| {
+                    alive[i]
+                        && (0..edges.len())
+                            .all(|j| j == i || !alive[j] || !meets(edges[i], edges[j]))
+                })
+                .collect();
+            assert!(
+                expected.iter().any(|&c| c) && expected.iter().zip(&alive).any(|(&c, &a)| a && !c)
+            );
+            let grid = RangeGrid::new(pts, 1.0);
+            for threads in 1..=3 {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                for graded in [None, Some(false), Some(true)] {
+                    let got = pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded));
+                    assert_eq!(got, expected, "{threads} threads, graded {graded:?}");
+                }
+            }
         }
     }
 }

@@ -25,7 +25,7 @@ pub mod polygon_dp;
 pub mod precise;
 
 use crate::error::{MwtError, MwtResult};
-use crate::geometry::hull::convex_hull;
+use crate::geometry::hull;
 use crate::geometry::points::{Edge, PointSet};
 use crate::geometry::weight::{total_weight, Weight};
 use crate::index::range_grid::RangeGrid;
@@ -106,14 +106,19 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     for (k, &i) in order.iter().enumerate() {
         rank[i as usize] = k as u32;
     }
-    let hull = convex_hull(ps);
+    let hull = {
+        let mut idx: Vec<usize> = (0..n).collect();
+        idx.par_sort_unstable_by(|&i, &j| hull::lex_cmp(pts[i], pts[j]));
+        hull::hull_of_sorted(pts, &idx)
+    };
     let hull_t: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
+    drop(rank);
     let spts = &tree.pts;
     let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
     let grid = RangeGrid::new(spts, 1.0);
-    let g = graph::CandidateGraph::new(n, cand);
+    let mut g = graph::CandidateGraph::new(n, cand);
     let tris = empty_triangles::EmptyTriangles::build(&tree, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
@@ -129,53 +134,75 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         })?;
         fixed[id as usize] = true;
     }
-    let sk = lmt_skeleton::lmt_skeleton(spts, &g, &tris, &fixed, &grid);
+    // The skeleton needs the edge list only (memory peak).
+    g.release_rows();
+    let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
-    let to_input = |e: usize| Edge::new(order[g.edges[e].a()], order[g.edges[e].b()]);
-    let mut certain: Vec<Edge> = (0..g.edges.len())
-        .filter(|&e| sk.certain[e])
-        .map(to_input)
+    // The skeleton in the tree numbering (sorted: g.edges is), for the
+    // faces, and in the input numbering, for the result.
+    let optional_t: Vec<Edge> = g
+        .edges
+        .par_iter()
+        .enumerate()
+        .filter(|&(e, _)| sk.alive[e] && !sk.certain[e])
+        .map(|(_, &e)| e)
         .collect();
-    let mut optional: Vec<Edge> = (0..g.edges.len())
-        .filter(|&e| sk.alive[e] && !sk.certain[e])
-        .map(to_input)
+    let certain_t: Vec<Edge> = g
+        .edges
+        .par_iter()
+        .enumerate()
+        .filter(|&(e, _)| sk.certain[e])
+        .map(|(_, &e)| e)
+        .collect();
+    let mut certain: Vec<Edge> = certain_t
+        .par_iter()
+        .map(|e| Edge::new(order[e.a()], order[e.b()]))
         .collect();
     certain.par_sort_unstable();
-    optional.par_sort_unstable();
-    cert.alive_edges = certain.len() + optional.len();
+    cert.alive_edges = certain.len() + optional_t.len();
     cert.skeleton_edges = certain.len();
-    drop((tris, g, grid));
-    // The certificate check below runs in the tree order too (locality).
+    drop((g, grid, sk));
+    // The faces and the certificate check run in the tree order too (locality).
     let KdTree {
         pts: spts, order, ..
     } = tree;
     let t3 = Instant::now();
 
-    let faces =
-        faces::skeleton_faces(pts, &certain, &optional, &hull).map_err(MwtError::Invalid)?;
-    let mut edges = certain.clone();
-    let mut lower = precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
+    let sf = faces::skeleton_faces(&spts, &certain_t, &optional_t, &hull_t, &order)
+        .map_err(MwtError::Invalid)?;
+    drop(optional_t);
     let mut optimal = true;
-    // The faces are independent: solved in parallel, combined in face order
-    // (so the sums, the edge list and the first error are as sequentially).
-    let solved: Vec<MwtResult<FaceResult>> = faces
+    if sf.triangles > 0 {
+        cert.largest_face = 3;
+        cert.triangle_faces = sf.triangles;
+    }
+    // The faces are independent: solved in parallel in the spatial order;
+    // the statistics, the lower-bound terms and the first error are taken
+    // in the canonical order (as in the input numbering, sequentially).
+    let solved: Vec<MwtResult<FaceResult>> = sf
+        .faces
         .par_iter()
         .with_min_len(64)
-        .map(|f| solve_face(pts, f, w, deadline))
+        .map(|f| solve_face(&spts, &order, f, w, deadline))
         .collect();
-    for (f, res) in faces.iter().zip(solved) {
-        match res? {
-            FaceResult::Triangle => {
+    let mut face_lower: Vec<Dd> = Vec::new();
+    for &k in &sf.canonical {
+        let f = &sf.faces[k as usize];
+        match &solved[k as usize] {
+            Err(_) => {
+                let mut solved = solved;
+                return Err(solved.swap_remove(k as usize).err().expect("an error"));
+            }
+            Ok(FaceResult::Triangle) => {
                 cert.largest_face = cert.largest_face.max(3);
                 cert.triangle_faces += 1;
             }
-            FaceResult::Simple(dw, diags) => {
+            Ok(FaceResult::Simple(dw, _)) => {
                 cert.largest_face = cert.largest_face.max(f.cycles[0].len());
                 cert.simple_faces += 1;
-                lower = lower.add(dw);
-                edges.extend(diags);
+                face_lower.push(*dw);
             }
-            FaceResult::Holes(sol) => {
+            Ok(FaceResult::Holes(sol)) => {
                 cert.nonsimple_faces += 1;
                 let size: usize = f.cycles.iter().map(Vec::len).sum::<usize>() + f.isolated.len();
                 cert.largest_face = cert.largest_face.max(size);
@@ -187,26 +214,49 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
                     sol.optimal,
                 ));
                 optimal &= sol.optimal;
-                lower = lower.add(sol.lower_bound);
-                edges.extend(sol.edges);
+                face_lower.push(sol.lower_bound);
             }
         }
     }
+    // The triangulation in the tree numbering: the skeleton (sorted), then
+    // the faces' edges in the spatial order (locality for the check).
+    let mut tedges = certain_t;
+    for res in solved {
+        match res {
+            Ok(FaceResult::Simple(_, diags)) => tedges.extend(diags),
+            Ok(FaceResult::Holes(sol)) => tedges.extend(sol.edges),
+            _ => {}
+        }
+    }
+    drop(sf);
     let t4 = Instant::now();
-    edges.par_sort_unstable();
     let expected = 3 * n - 3 - hull.len();
-    // A set property, checked in the tree's spatial order (no two edges
-    // crossing is independent of the numbering); messages name input indices.
-    let tedges: Vec<Edge> = edges
-        .par_iter()
-        .map(|e| Edge::new(rank[e.a()], rank[e.b()]))
-        .collect();
+    // A set property, checked in the tree numbering (no two edges crossing
+    // is independent of the numbering); messages name input indices. The
+    // result is these edges renumbered, so the check is a check of it.
     let grid = RangeGrid::new(&spts, 1.0);
     certificate::check_triangulation(&spts, &tedges, expected, &grid)
         .map_err(|k| certificate_error(k, &tedges, &order, expected))?;
-    drop((tedges, grid, spts, order, rank));
+    let mut edges: Vec<Edge> = tedges
+        .par_iter()
+        .map(|e| Edge::new(order[e.a()], order[e.b()]))
+        .collect();
+    edges.par_sort_unstable();
+    drop((tedges, grid, spts, order));
     let weight = total_weight(pts, &edges, w);
-    let lb = lower.to_f64().min(weight);
+    // The lower bound (needed only when a face was not solved to the end):
+    // the skeleton, then the faces, summed in the input order.
+    let lb = if optimal {
+        weight
+    } else {
+        let skeleton =
+            precise::sum_dd(certain.iter().map(|e| weight_dd(w, pts[e.a()], pts[e.b()])));
+        face_lower
+            .iter()
+            .fold(skeleton, |acc, &x| acc.add(x))
+            .to_f64()
+            .min(weight)
+    };
     cert.optimal = optimal;
     cert.weight = weight;
     cert.lower_bound = if optimal { weight } else { lb };
@@ -255,8 +305,12 @@ enum FaceResult {
     Holes(holes::FaceSolution),
 }
 
+/// Solve face `f` (in the numbering of `pts`; `input[v]` is the input index
+/// of point v, for the tie rules); the edges returned are in the numbering
+/// of `pts`.
 fn solve_face(
     pts: &[crate::geometry::points::Point],
+    input: &[u32],
     f: &faces::Face,
     w: Weight,
     deadline: Option<Instant>,
@@ -276,7 +330,7 @@ fn solve_face(
             })?;
         Ok(FaceResult::Simple(dw, diags))
     } else {
-        let sol = holes::solve_face_with_holes(pts, f, w, deadline).ok_or_else(|| {
+        let sol = holes::solve_face_with_holes(pts, input, f, w, deadline).ok_or_else(|| {
             MwtError::Invalid(format!(
                 "no triangulation of a face with {} boundary components from its {} possible edges",
                 f.cycles.len() + f.isolated.len(),

@@ -128,17 +128,11 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
-    #[test]
-    fn pseudo_cells_hold_the_true_angle() {
-        let mut rng = Pcg64::seed_from_u64(4);
-        let mut widest = 0.0f64;
-        for c in 0..PseudoCells::CELLS {
-            let (lo, hi) = PseudoCells::bounds(c);
-            assert!(lo < hi);
-            widest = widest.max(hi - lo);
-        }
-        assert!(widest < 0.01, "widest cell {widest}");
-        for i in 0..200_000 {
+    /// 200,000 random directions (x, y) != (0, 0) of mixed scales, the axes
+    /// and the diagonals included.
+    fn directions(seed: u64) -> impl Iterator<Item = (f64, f64)> {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        (0..200_000).filter_map(move |i| {
             let s = 10f64.powi(rng.random_range(-8..9));
             let (mut x, mut y) = (rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
             match i % 7 {
@@ -148,10 +142,20 @@ mod tests {
                 3 => y = -x,
                 _ => {}
             }
-            if x == 0.0 && y == 0.0 {
-                continue;
-            }
-            let (x, y) = (x * s, y * s);
+            (x != 0.0 || y != 0.0).then_some((x * s, y * s))
+        })
+    }
+
+    #[test]
+    fn pseudo_cells_hold_the_true_angle() {
+        let mut widest = 0.0f64;
+        for c in 0..PseudoCells::CELLS {
+            let (lo, hi) = PseudoCells::bounds(c);
+            assert!(lo < hi);
+            widest = widest.max(hi - lo);
+        }
+        assert!(widest < 0.01, "widest cell {widest}");
+        for (x, y) in directions(4) {
             let a = y.atan2(x);
             let (lo, hi) = PseudoCells::bounds(PseudoCells::cell(y, x));
             // -pi and pi are the same direction.
@@ -165,23 +169,8 @@ mod tests {
 
     #[test]
     fn close_to_atan2_everywhere() {
-        let mut rng = Pcg64::seed_from_u64(3);
         let mut worst = 0.0f64;
-        for i in 0..200_000 {
-            // Mixed scales, the axes and the diagonals included.
-            let s = 10f64.powi(rng.random_range(-8..9));
-            let (mut x, mut y) = (rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
-            match i % 7 {
-                0 => y = 0.0,
-                1 => x = 0.0,
-                2 => y = x,
-                3 => y = -x,
-                _ => {}
-            }
-            if x == 0.0 && y == 0.0 {
-                continue;
-            }
-            let (x, y) = (x * s, y * s);
+        for (x, y) in directions(3) {
             let d = (fast_atan2(y, x) - y.atan2(x)).abs();
             worst = worst.max(d);
         }

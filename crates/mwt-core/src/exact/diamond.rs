@@ -431,22 +431,8 @@ impl Bins {
     /// r's. Eight lanes each side, the unused ones infinite (no branch).
     #[inline]
     fn add_witness(&self, cb: &CellBins, d2: f64, left: &mut [f64; NTP], right: &mut [f64; NTP]) {
-        let fl = &self.left_lanes[cb.lsel as usize];
-        let l: &mut [f64; 8] = (&mut left[cb.lf as usize..cb.lf as usize + 8])
-            .try_into()
-            .unwrap();
-        for i in 0..8 {
-            let v = d2 * fl[i];
-            l[i] = if v < l[i] { v } else { l[i] };
-        }
-        let fr = &self.right_lanes[cb.rsel as usize];
-        let r: &mut [f64; 8] = (&mut right[cb.rf as usize..cb.rf as usize + 8])
-            .try_into()
-            .unwrap();
-        for i in 0..8 {
-            let v = d2 * fr[i];
-            r[i] = if v < r[i] { v } else { r[i] };
-        }
+        lower_lanes(left, cb.lf, &self.left_lanes[cb.lsel as usize], d2);
+        lower_lanes(right, cb.rf, &self.right_lanes[cb.rsel as usize], d2);
     }
 }
 
@@ -1017,6 +1003,19 @@ pub(crate) fn box_meets_triangle(nd: &Node, tri: &[Point; 3], eps: f64) -> bool 
         }
     }
     true
+}
+
+/// The 8 lanes of `dist` from `first` lowered to `d2` times their factors
+/// (branch-free, so the compiler vectorises it).
+#[inline]
+fn lower_lanes(dist: &mut [f64; NTP], first: u8, factors: &[f64; 8], d2: f64) {
+    let lanes: &mut [f64; 8] = (&mut dist[first as usize..first as usize + 8])
+        .try_into()
+        .unwrap();
+    for (lane, f) in lanes.iter_mut().zip(factors) {
+        let v = d2 * f;
+        *lane = if v < *lane { v } else { *lane };
+    }
 }
 
 #[cfg(test)]

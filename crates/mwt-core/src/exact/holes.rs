@@ -23,7 +23,7 @@ use super::faces::{corner_of, Face};
 use super::polygon_dp::triangulate_walk;
 use super::precise::{weight_dd, Dd};
 use crate::geometry::points::{Edge, Point};
-use crate::geometry::predicates::{segment_relation, SegmentRelation};
+use crate::geometry::predicates::edges_conflict;
 use crate::geometry::weight::Weight;
 use std::cmp::Ordering;
 use std::time::Instant;
@@ -220,7 +220,9 @@ impl Search<'_> {
                 let next_opt: Vec<(Edge, Dd)> = opt
                     .iter()
                     .copied()
-                    .filter(|(e, _)| *e != b && !excluded.contains(e) && !crosses(self.pts, *e, b))
+                    .filter(|(e, _)| {
+                        *e != b && !excluded.contains(e) && !edges_conflict(self.pts, *e, b)
+                    })
                     .collect();
                 let mut ch = chosen.clone();
                 ch.push(b);
@@ -229,18 +231,6 @@ impl Search<'_> {
             excluded.push(b);
         }
     }
-}
-
-fn crosses(pts: &[Point], e: Edge, f: Edge) -> bool {
-    matches!(
-        segment_relation(
-            (e.a(), pts[e.a()]),
-            (e.b(), pts[e.b()]),
-            (f.a(), pts[f.a()]),
-            (f.b(), pts[f.b()]),
-        ),
-        SegmentRelation::ProperCrossing | SegmentRelation::Touching
-    )
 }
 
 /// Join walk `wa` (at vertex u) and walk `wb` (at vertex v) by the bridge

@@ -19,7 +19,7 @@
 use super::empty_triangles::EmptyTriangles;
 use super::graph::CandidateGraph;
 use crate::geometry::points::{Edge, Point};
-use crate::geometry::predicates::{orient, segment_relation, SegmentRelation};
+use crate::geometry::predicates::{orient, segments_conflict};
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -362,15 +362,11 @@ fn uncrossed_in(
                             {
                                 continue; // disjoint boxes: disjoint segments
                             }
-                            let rel = segment_relation(
+                            if segments_conflict(
                                 (sk.ends[0] as usize, p),
                                 (sk.ends[1] as usize, q),
                                 (sj.ends[0] as usize, u),
                                 (sj.ends[1] as usize, v),
-                            );
-                            if matches!(
-                                rel,
-                                SegmentRelation::ProperCrossing | SegmentRelation::Touching
                             ) {
                                 crossed[k].store(true, AtomicOrdering::Relaxed);
                                 crossed[j as usize].store(true, AtomicOrdering::Relaxed);
@@ -476,6 +472,7 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
 mod tests {
     use super::*;
     use crate::geometry::points::PointSet;
+    use crate::geometry::predicates::edges_conflict;
     use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
@@ -507,17 +504,7 @@ mod tests {
                 .filter(|_| rng.random::<f64>() < 0.15)
                 .collect();
             let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
-            let meets = |e: Edge, f: Edge| {
-                matches!(
-                    segment_relation(
-                        (e.a(), pts[e.a()]),
-                        (e.b(), pts[e.b()]),
-                        (f.a(), pts[f.a()]),
-                        (f.b(), pts[f.b()]),
-                    ),
-                    SegmentRelation::ProperCrossing | SegmentRelation::Touching
-                )
-            };
+            let meets = |e: Edge, f: Edge| edges_conflict(pts, e, f);
             let expected: Vec<bool> = (0..edges.len())
                 .map(|i| {
                     alive[i]

@@ -2,7 +2,7 @@
 //! Shewchuk's adaptive-precision `orient2d` (the `robust` crate), so the
 //! answers are exact for any f64 input.
 
-use crate::geometry::points::Point;
+use crate::geometry::points::{Edge, Point};
 use std::cmp::Ordering;
 
 /// Sign of the orientation of (a, b, c): `Greater` = counter-clockwise (left
@@ -141,6 +141,17 @@ pub fn segments_conflict(
     matches!(
         segment_relation(a, b, c, d),
         SegmentRelation::ProperCrossing | SegmentRelation::Touching
+    )
+}
+
+/// [`segments_conflict`] for two edges of the point set `pts`.
+#[inline]
+pub fn edges_conflict(pts: &[Point], e: Edge, f: Edge) -> bool {
+    segments_conflict(
+        (e.a(), pts[e.a()]),
+        (e.b(), pts[e.b()]),
+        (f.a(), pts[f.a()]),
+        (f.b(), pts[f.b()]),
     )
 }
 

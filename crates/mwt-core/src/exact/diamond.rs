@@ -240,6 +240,12 @@ pub fn diamond_in_tree(tree: &KdTree, theta: f64) -> Vec<Edge> {
         first_refine: 8.0 * spacing,
         check_step: 0.25 * spacing,
         prune_from: 3.0 * spacing,
+        bin_dirs: (0..=BINS)
+            .map(|k| {
+                let a = k as f64 * BIN_W;
+                (a.cos(), a.sin())
+            })
+            .collect(),
     };
     const CHUNK: usize = 256;
     let chunks: Vec<Vec<Edge>> = (0..n.div_ceil(CHUNK))
@@ -302,6 +308,8 @@ struct CellBins {
     lsel: u8,
     rf: u8,
     rsel: u8,
+    /// The [`NearPoints`] bucket of its points: that of bin `blo`.
+    bucket: u8,
 }
 
 const NO_BIN: u8 = u8::MAX;
@@ -375,6 +383,7 @@ impl Bins {
                     lsel,
                     rf,
                     rsel,
+                    bucket: blo.div_euclid(BINS_PER_BUCKET).rem_euclid(BUCKETS as i64) as u8,
                 }
             })
             .collect();
@@ -481,7 +490,11 @@ struct Scratch {
     right: [f64; NTP],
     /// Points seen: (tree index, pseudo-angle cell, squared distance).
     seen: Vec<(u32, u16, f64)>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// The pairs for the explicit test: (partner, squared distance, known sides).
+    /// (partner, its target bins t0 and t1, squared distance, known sides).
+    pairs: Vec<(u32, u8, u8, f64, Known)>,
+    near: NearPoints,
+    heap: BinaryHeap<Reverse<NodeAt>>,
     /// (angle in [0, 2 pi), distance) of every point seen, at a bisection.
     all: Vec<(f64, f64)>,
     wit: Vec<(f64, f64)>,
@@ -495,11 +508,48 @@ impl Default for Scratch {
             left: [f64::INFINITY; NTP],
             right: [f64::INFINITY; NTP],
             seen: Vec::new(),
+            pairs: Vec::new(),
+            near: NearPoints::default(),
             heap: BinaryHeap::new(),
             all: Vec::new(),
             wit: Vec::new(),
             out: Vec::new(),
         }
+    }
+}
+
+/// A tree node and its squared distance from p (as bits: the order of
+/// non-negative floats), ordered by the distance only.
+#[derive(Clone, Copy)]
+struct NodeAt {
+    d2b: u64,
+    node: u32,
+}
+
+impl NodeAt {
+    #[inline]
+    fn of(tree: &KdTree, node: u32, p: Point) -> Self {
+        NodeAt {
+            d2b: tree.nodes[node as usize].dist2(p).to_bits(),
+            node,
+        }
+    }
+}
+
+impl PartialEq for NodeAt {
+    fn eq(&self, o: &Self) -> bool {
+        self.d2b == o.d2b
+    }
+}
+impl Eq for NodeAt {}
+impl PartialOrd for NodeAt {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for NodeAt {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.d2b.cmp(&o.d2b)
     }
 }
 
@@ -517,6 +567,8 @@ struct Search<'a> {
     check_step: f64,
     /// Radius from which subtrees in closed directions are skipped.
     prune_from: f64,
+    /// (cos, sin) of the bin boundaries k BIN_W, k = 0..=BINS.
+    bin_dirs: Vec<(f64, f64)>,
 }
 
 impl Search<'_> {
@@ -557,8 +609,19 @@ impl Search<'_> {
         let mut next_refine = self.first_refine;
         let mut next_check2 = 0.0f64;
         let prune_from2 = self.prune_from * self.prune_from;
-        sc.heap.push(Reverse((0, 0)));
-        while let Some(Reverse((d2b, node))) = sc.heap.pop() {
+        // Every point closer than this (squared) to p is in `seen`: the
+        // search stopped there, or skipping began there (a skipped subtree or
+        // point is at least as far as the radius searched when it is met).
+        let mut complete2 = f64::INFINITY;
+        // Target bins (indices t) settled by a bisection, not by their kill
+        // distances or reach.
+        let mut bisected_t: u64 = 0;
+        // The node to visit next: the nearer child of the last node, when no
+        // node in the heap is nearer (so the order stays nearest first
+        // without a push and a pop), else the heap's nearest.
+        let mut next = Some(NodeAt { d2b: 0, node: 0 });
+        while let Some(NodeAt { d2b, node }) = next.take().or_else(|| sc.heap.pop().map(|r| r.0)) {
+            cnt(6);
             let d2 = f64::from_bits(d2b);
             if d2 > searched2 {
                 // Every point closer than d has been seen or lies in a skipped subtree.
@@ -574,15 +637,25 @@ impl Search<'_> {
                 }
                 if reach.is_none() && searched > to_boundary {
                     let mut r = [f64::INFINITY; NT];
-                    for b in 0..BINS {
-                        if TARGET >> b & 1 == 1 {
-                            let x = sector_reach(bb, p, b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
-                            r[tix(b)] = x * x;
-                        }
+                    let corners = box_corners(bb, p);
+                    // The exits along the bin boundaries, each once.
+                    let exit = |k: usize| {
+                        let (c, s) = self.bin_dirs[k];
+                        exit_distance(bb, p, c, s)
+                    };
+                    let mut e0 = exit(47);
+                    for b in (47..BINS).chain(0..=17) {
+                        let e1 = exit(b + 1);
+                        let (a0, a1) = (b as f64 * BIN_W, (b + 1) as f64 * BIN_W);
+                        let x = reach_from(bb, e0, e1, &corners, a0, a1);
+                        r[tix(b)] = x * x;
+                        e0 = if b + 1 == BINS { exit(0) } else { e1 };
                     }
                     reach = Some(r);
                 }
+                cnt(9);
                 if refine_now {
+                    cnt(10);
                     // The angles and distances of the points seen, for the
                     // bisections below (exact angles: rarely needed).
                     sc.all.clear();
@@ -599,9 +672,11 @@ impl Search<'_> {
                     let b = open.trailing_zeros() as usize;
                     open &= open - 1;
                     let t = tix(b);
-                    let ok = reach.is_some_and(|r| r[t] < searched2)
-                        || sc.left[t].max(sc.right[t]) < searched2
-                        || (refine_now && {
+                    let by_bounds = reach.is_some_and(|r| r[t] < searched2)
+                        || sc.left[t].max(sc.right[t]) < searched2;
+                    let bisected = !by_bounds
+                        && refine_now
+                        && {
                             let lo = b as f64 * BIN_W;
                             sc.wit.clear();
                             sc.wit.extend(
@@ -610,15 +685,20 @@ impl Search<'_> {
                                     .filter(|s| wrap(s.0 - lo).abs() <= BIN_W + theta + 1e-6),
                             );
                             interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4)
-                        });
-                    if ok {
+                        };
+                    if by_bounds || bisected {
                         settled |= 1 << b;
+                    }
+                    if bisected {
+                        bisected_t |= 1 << t;
                     }
                 }
                 if settled == !0 {
+                    complete2 = complete2.min(searched2);
                     break;
                 }
                 if searched2 >= prune_from2 {
+                    complete2 = prune_from2;
                     needed = 0;
                     let mut open = !settled;
                     while open != 0 {
@@ -640,6 +720,7 @@ impl Search<'_> {
                 continue;
             }
             if nd.is_leaf() {
+                cnt(8);
                 let first = nd.start as usize;
                 for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
                     let k = first + k;
@@ -655,37 +736,226 @@ impl Search<'_> {
                         continue;
                     }
                     let r2 = dx * dx + dy * dy;
+                    cnt(7);
                     self.bins.add_witness(cb, r2, &mut sc.left, &mut sc.right);
                     sc.seen.push((k as u32, c as u16, r2));
                 }
             } else {
-                for c in [nd.first, nd.first + 1] {
-                    let dc = tree.nodes[c as usize].dist2(p);
-                    sc.heap.push(Reverse((dc.to_bits(), c)));
+                let a = NodeAt::of(tree, nd.first, p);
+                let b = NodeAt::of(tree, nd.first + 1, p);
+                let (near, far) = if a.d2b <= b.d2b { (a, b) } else { (b, a) };
+                sc.heap.push(Reverse(far));
+                if sc.heap.peek().is_none_or(|top| near.d2b <= top.0.d2b) {
+                    next = Some(near);
+                } else {
+                    sc.heap.push(Reverse(near));
                 }
             }
         }
-        // The partners the bins do not kill get the explicit test.
+        // The partners the bins do not kill get the explicit test, told
+        // which of their triangles the bins already prove to hold a point.
+        sc.pairs.clear();
         for &(q_idx, c, r2) in &sc.seen {
             let q = pts[q_idx as usize];
             if (q.x, q.y) <= (p.x, p.y) {
                 continue;
             }
             let cb = &cells[c as usize];
+            let mut known = Known::default();
             if cb.t0 != NO_BIN {
                 let (t0, t1) = (cb.t0 as usize, cb.t1 as usize);
-                let kill = sc.left[t0]
-                    .max(sc.right[t0])
-                    .max(sc.left[t1].max(sc.right[t1]));
-                if r2 > kill {
+                known.left = r2 > sc.left[t0].max(sc.left[t1]);
+                known.right = r2 > sc.right[t0].max(sc.right[t1]);
+                if known.left && known.right {
                     continue;
                 }
             }
-            if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t) {
+            sc.pairs.push((q_idx, cb.t0, cb.t1, r2, known));
+        }
+        if sc.pairs.is_empty() {
+            return;
+        }
+        sc.near.fill(&sc.seen, pts, cells);
+        for &(q_idx, t0, t1, r2, known) in &sc.pairs {
+            let q = pts[q_idx as usize];
+            cnt(0);
+            if known.left { cnt(1); }
+            if known.right { cnt(2); }
+            let mut found = known;
+            if t0 != NO_BIN {
+                let (b0, b1) = (t0 as i64 - T0, t1 as i64 - T0);
+                let margin2 = r2 * (1.0 + NEAR_EPS);
+                // Is every point of that triangle among those seen?
+                let complete = |side: &[f64; NTP]| {
+                    margin2 < complete2
+                        || (bisected_t >> t0 & 1 == 0
+                            && bisected_t >> t1 & 1 == 0
+                            && side[t0 as usize].min(side[t1 as usize]) >= margin2)
+                };
+                match sc.near.test(p, q_idx, q, r2, (b0, b1), self.tan_t, known) {
+                    None => continue,
+                    Some(f) => found = f,
+                }
+                if (!found.left && complete(&sc.left)) || (!found.right && complete(&sc.right)) {
+                    cnt(3);
+                    out.push(Edge::new(p_idx as u32, q_idx));
+                    continue;
+                }
+            }
+            cnt(12);
+            if r2 >= prune_from2 { cnt(13); }
+            if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, found) {
+                cnt(3);
                 out.push(Edge::new(p_idx as u32, q_idx));
             }
         }
     }
+}
+
+/// Relative margin on squared distances for the explicit test over the
+/// points seen (far above their rounding, 1e-16).
+const NEAR_EPS: f64 = 1e-9;
+
+/// Buckets of [`NearPoints`]: 16 of 4 bins each (22.5 degrees).
+const BUCKETS: usize = 16;
+const BINS_PER_BUCKET: i64 = (BINS / BUCKETS) as i64;
+
+/// The points seen by a search in 16 direction buckets, each sorted by
+/// squared distance from p. A point goes to the bucket of bin `blo` of its
+/// pseudo-angle cell; its angle is in [blo, blo + 2) bin widths, so in
+/// [b - 0.5, b + 1) bucket widths past the start of its bucket b... more
+/// precisely: b = floor(blo / 4) with blo in (angle / BIN_W - 2, angle /
+/// BIN_W], so angle / bucket width - 0.5 < b + 1 and b <= angle / bucket width.
+struct NearPoints {
+    /// Bucket b holds `pts[start[b]..start[b + 1]]`.
+    start: [u32; BUCKETS + 1],
+    pts: Vec<NearPoint>,
+}
+
+#[derive(Clone, Copy)]
+struct NearPoint {
+    /// Squared distance from p.
+    r2: f64,
+    x: f64,
+    y: f64,
+    idx: u32,
+}
+
+impl Default for NearPoints {
+    fn default() -> Self {
+        NearPoints {
+            start: [0; BUCKETS + 1],
+            pts: Vec::new(),
+        }
+    }
+}
+
+impl NearPoints {
+    fn fill(&mut self, seen: &[(u32, u16, f64)], pts: &[Point], cells: &[CellBins]) {
+        let bucket = |c: u16| cells[c as usize].bucket as usize;
+        self.start = [0; BUCKETS + 1];
+        for s in seen {
+            self.start[bucket(s.1) + 1] += 1;
+        }
+        for b in 0..BUCKETS {
+            self.start[b + 1] += self.start[b];
+        }
+        let mut fill: [u32; BUCKETS] = self.start[..BUCKETS].try_into().unwrap();
+        self.pts.clear();
+        let zero = NearPoint {
+            r2: 0.0,
+            x: 0.0,
+            y: 0.0,
+            idx: 0,
+        };
+        self.pts.resize(seen.len(), zero);
+        for s in seen {
+            let b = bucket(s.1);
+            let r = pts[s.0 as usize];
+            self.pts[fill[b] as usize] = NearPoint {
+                r2: s.2,
+                x: r.x,
+                y: r.y,
+                idx: s.0,
+            };
+            fill[b] += 1;
+        }
+        for b in 0..BUCKETS {
+            let bucket = &mut self.pts[self.start[b] as usize..self.start[b + 1] as usize];
+            bucket.sort_unstable_by_key(|r| r.r2.to_bits());
+        }
+    }
+
+    /// The explicit test of pq (q at squared distance `q2`, its direction in
+    /// bins `bins` = (first, last), unwrapped) over these points: `None` if
+    /// a point lies on the open segment pq or both triangles hold a point
+    /// clearly inside (a side in `known` counts as holding one), else the
+    /// sides found holding one. The decisions are those of
+    /// [`survives_in_box`], point by point, over every point seen that can
+    /// lie in a triangle still open: every point of pq's triangles (and of
+    /// the open segment) is closer to p than q (no point of a triangle is
+    /// farther from p than its farthest corner, q; the apex is at |pq| /
+    /// (2 cos theta) < |pq|), and its angle phi is within theta of pq's,
+    /// alpha. In bucket widths (w), alpha is in [B0, B1 + 1) for the
+    /// buckets B0, B1 of q's bins, and theta < 1.75 w. Left: alpha < phi <
+    /// alpha + theta, so a point's bucket b >= floor(phi / w - 0.5) >= B0 - 1
+    /// and b <= floor(phi / w) <= B1 + 2. Right: alpha - theta < phi < alpha,
+    /// so b >= floor(B0 - 1.75 - 0.5) = B0 - 3 and b <= B1. The segment
+    /// (phi = alpha) is in both windows.
+    #[allow(clippy::too_many_arguments)]
+    fn test(
+        &self,
+        p: Point,
+        q_idx: u32,
+        q: Point,
+        q2: f64,
+        bins: (i64, i64),
+        tan_t: f64,
+        known: Known,
+    ) -> Option<Known> {
+        let pt = PairTest::new(p, q, tan_t);
+        let lim = q2 * (1.0 + NEAR_EPS);
+        let mut found = known;
+        let (b0, b1) = (
+            bins.0.div_euclid(BINS_PER_BUCKET),
+            bins.1.div_euclid(BINS_PER_BUCKET),
+        );
+        let first = if known.right { b0 - 1 } else { b0 - 3 };
+        let last = if known.left { b1 } else { b1 + 2 };
+        for b in first..=last {
+            let b = b.rem_euclid(BUCKETS as i64) as usize;
+            for r in &self.pts[self.start[b] as usize..self.start[b + 1] as usize] {
+                if r.r2 > lim {
+                    break;
+                }
+                cnt(11);
+                if r.idx == q_idx {
+                    continue;
+                }
+                let rp = Point::new(r.x, r.y);
+                if on_open_segment(p, q, rp) {
+                    return None;
+                }
+                let (in_left, in_right) = pt.sides(rp);
+                found.left |= in_left;
+                found.right |= in_right;
+                if found.left && found.right {
+                    return None;
+                }
+            }
+        }
+        Some(found)
+    }
+}
+
+/// Does r lie on the open segment pq? A float filter first: only
+/// near-collinear points get the exact test.
+#[inline]
+fn on_open_segment(p: Point, q: Point, r: Point) -> bool {
+    let cross = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+    let scale =
+        (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
+    cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r)
 }
 
 /// Is every direction of [lo, lo + w] settled beyond distance `searched`:
@@ -827,85 +1097,136 @@ fn witness_factors(theta: f64) -> Vec<f64> {
 /// An upper bound on the distance from p to the farthest point of the grid's
 /// bounding box inside the angular sector [a0, a1] (p inside the box).
 fn sector_reach(g: &BBox, p: Point, a0: f64, a1: f64) -> f64 {
-    let exit = |a: f64| -> f64 {
-        let (c, s) = (a.cos(), a.sin());
-        let mut t = f64::INFINITY;
-        if c > 0.0 {
-            t = t.min((g.x1 - p.x) / c);
-        } else if c < 0.0 {
-            t = t.min((g.x0 - p.x) / c);
-        }
-        if s > 0.0 {
-            t = t.min((g.y1 - p.y) / s);
-        } else if s < 0.0 {
-            t = t.min((g.y0 - p.y) / s);
-        }
-        t.max(0.0)
-    };
-    let mut r = exit(a0).max(exit(a1));
-    for (cx, cy) in [(g.x0, g.y0), (g.x1, g.y0), (g.x1, g.y1), (g.x0, g.y1)] {
-        let (dx, dy) = (cx - p.x, cy - p.y);
-        if dx == 0.0 && dy == 0.0 {
-            continue;
-        }
-        let mut a = fast_atan2(dy, dx);
-        if a < 0.0 {
-            a += 2.0 * PI;
-        }
+    let e0 = exit_distance(g, p, a0.cos(), a0.sin());
+    let e1 = exit_distance(g, p, a1.cos(), a1.sin());
+    reach_from(g, e0, e1, &box_corners(g, p), a0, a1)
+}
+
+/// [`sector_reach`] from the exit distances `e0`, `e1` along a0 and a1 and
+/// the box's corners seen from p ([`box_corners`]): the farthest of the two
+/// exits and the corners whose angles lie in the sector.
+#[inline]
+fn reach_from(g: &BBox, e0: f64, e1: f64, corners: &[(f64, f64); 4], a0: f64, a1: f64) -> f64 {
+    let mut r = e0.max(e1);
+    for &(a, d) in corners {
+        // A corner at p has a NaN angle and is in no sector.
         if a >= a0 - 1e-6 && a <= a1 + 1e-6 {
-            r = r.max(dx.hypot(dy));
+            r = r.max(d);
         }
     }
     // Generous margin: exit distances are computed in floating point.
     r * (1.0 + 1e-6) + (g.x1 - g.x0 + g.y1 - g.y0) * 1e-12
 }
 
+/// Distance from p (inside the box) to the box's boundary along (c, s).
+#[inline]
+fn exit_distance(g: &BBox, p: Point, c: f64, s: f64) -> f64 {
+    let mut t = f64::INFINITY;
+    if c > 0.0 {
+        t = t.min((g.x1 - p.x) / c);
+    } else if c < 0.0 {
+        t = t.min((g.x0 - p.x) / c);
+    }
+    if s > 0.0 {
+        t = t.min((g.y1 - p.y) / s);
+    } else if s < 0.0 {
+        t = t.min((g.y0 - p.y) / s);
+    }
+    t.max(0.0)
+}
+
+/// The corners of the box seen from p: (angle in [0, 2 pi), distance); a
+/// corner at p gets a NaN angle.
+fn box_corners(g: &BBox, p: Point) -> [(f64, f64); 4] {
+    [(g.x0, g.y0), (g.x1, g.y0), (g.x1, g.y1), (g.x0, g.y1)].map(|(cx, cy)| {
+        let (dx, dy) = (cx - p.x, cy - p.y);
+        if dx == 0.0 && dy == 0.0 {
+            return (f64::NAN, 0.0);
+        }
+        let mut a = fast_atan2(dy, dx);
+        if a < 0.0 {
+            a += 2.0 * PI;
+        }
+        (a, dx.hypot(dy))
+    })
+}
+
+/// Which triangles of a pair pq are already known to hold a point
+/// clearly inside (from the witness bins: a side is killed there beyond its
+/// kill distance), so the explicit test need not look for one.
+#[derive(Clone, Copy, Default)]
+struct Known {
+    /// The triangle on the left of p->q.
+    left: bool,
+    /// The triangle on the right of p->q.
+    right: bool,
+}
+
 /// The explicit diamond test of pq (tree indices): false if pq passes
-/// through a point or if both triangles clearly contain a point. Each side
-/// is searched over the tree nodes that meet its (slightly enlarged)
-/// triangle, so a long edge costs the points near its diamond, not those of
-/// the diamond's bounding box.
-fn survives_explicit(t: &KdTree, grid: &RangeGrid, p_idx: usize, q_idx: usize, tan_t: f64) -> bool {
+/// through a point or if both triangles clearly contain a point (a side in
+/// `known` counts as holding one). Only the triangles not in `known` are
+/// searched (the segment pq is a side of each, so the search also sees the
+/// points on it). Short pairs: over the grid cells under the box of those
+/// triangles; long pairs: over the tree nodes that meet each of them, so a
+/// long edge costs the points near its diamond, not those of its box.
+fn survives_explicit(
+    t: &KdTree,
+    grid: &RangeGrid,
+    p_idx: usize,
+    q_idx: usize,
+    tan_t: f64,
+    known: Known,
+) -> bool {
     let pts = &t.pts;
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let (mx, my) = ((p.x + q.x) * 0.5, (p.y + q.y) * 0.5);
     // Apex offset of the triangle on the left of p->q, 1 % higher than the diamond's.
     let h = 0.5 * tan_t * 1.01;
     let (ox, oy) = (-(q.y - p.y) * h, (q.x - p.x) * h);
-    let lx = p.x.min(q.x).min(mx + ox).min(mx - ox);
-    let hx = p.x.max(q.x).max(mx + ox).max(mx - ox);
-    let ly = p.y.min(q.y).min(my + oy).min(my - oy);
-    let hy = p.y.max(q.y).max(my + oy).max(my - oy);
-    if (hx - lx) * (hy - ly) <= 64.0 * grid.cx * grid.cy {
-        // Short pair: the grid cells under the diamond's box.
-        return survives_in_box(grid, pts, p_idx, q_idx, tan_t, (lx, ly, hx, hy));
-    }
-    let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
-    let ends = (p_idx, q_idx);
-    match scan_side(t, ends, p, q, Point::new(mx + ox, my + oy), tan_t, eps) {
-        Side::Through => false,
-        // The left triangle is empty; its scan saw every point of the
-        // segment pq (the segment is a side of it) and found none.
-        Side::Empty => true,
-        Side::Full => {
-            scan_side(t, ends, q, p, Point::new(mx - ox, my - oy), tan_t, eps) == Side::Empty
+    let (left_apex, right_apex) = (Point::new(mx + ox, my + oy), Point::new(mx - ox, my - oy));
+    // The box of the triangles to search.
+    let (mut lx, mut ly) = (p.x.min(q.x), p.y.min(q.y));
+    let (mut hx, mut hy) = (p.x.max(q.x), p.y.max(q.y));
+    for (apex, done) in [(left_apex, known.left), (right_apex, known.right)] {
+        if !done {
+            (lx, ly, hx, hy) = (lx.min(apex.x), ly.min(apex.y), hx.max(apex.x), hy.max(apex.y));
         }
     }
+    if (hx - lx) * (hy - ly) <= 64.0 * grid.cx * grid.cy {
+        // Short pair: the grid cells under the box.
+        return survives_in_box(grid, pts, p_idx, q_idx, tan_t, known, (lx, ly, hx, hy));
+    }
+    cnt(5);
+    let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
+    let ends = (p_idx, q_idx);
+    // A scan that finds its triangle empty has seen every point of the
+    // segment pq and found none on it, so the pair survives.
+    if !known.left {
+        match scan_side(t, ends, p, q, left_apex, tan_t, eps) {
+            Side::Through => return false,
+            Side::Empty => return true,
+            Side::Full => {}
+        }
+    }
+    !known.right && scan_side(t, ends, q, p, right_apex, tan_t, eps) == Side::Empty
 }
 
-/// The explicit test over the grid cells under the diamond's box `bx`.
+/// The explicit test over the grid cells under the box `bx` (which holds
+/// the triangles of pq not in `known`).
+#[allow(clippy::too_many_arguments)]
 fn survives_in_box(
     g: &RangeGrid,
     pts: &[Point],
     p_idx: usize,
     q_idx: usize,
     tan_t: f64,
+    known: Known,
     bx: (f64, f64, f64, f64),
 ) -> bool {
     let (p, q) = (pts[p_idx], pts[q_idx]);
     let pt = PairTest::new(p, q, tan_t);
-    let mut left_full = false;
-    let mut right_full = false;
+    let mut left_full = known.left;
+    let mut right_full = known.right;
     // Stops at a point on the segment or once both sides hold a point.
     let killed = g.any_in_box(bx.0, bx.1, bx.2, bx.3, |i| {
         let i = i as usize;
@@ -913,11 +1234,8 @@ fn survives_in_box(
             return false;
         }
         let r = pts[i];
-        // Float filter first: only near-collinear points need the exact test.
-        let cross = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
-        let scale =
-            (q.x - p.x).abs().max((q.y - p.y).abs()) * (r.x - p.x).abs().max((r.y - p.y).abs());
-        if cross.abs() <= 1e-12 * scale && point_in_segment_interior(p, q, r) {
+        cnt(4);
+        if on_open_segment(p, q, r) {
             return true;
         }
         let (in_left, in_right) = pt.sides(r);
@@ -1245,4 +1563,12 @@ mod timing {
             );
         }
     }
+}
+
+pub static CNT: [std::sync::atomic::AtomicU64; 16] = [const { std::sync::atomic::AtomicU64::new(0) }; 16];
+#[inline]
+#[allow(unexpected_cfgs)]
+fn cnt(_i: usize) {
+    #[cfg(counts)]
+    CNT[_i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }

@@ -792,6 +792,14 @@ impl Search<'_> {
                             && bisected_t >> t1 & 1 == 0
                             && side[t0 as usize].min(side[t1 as usize]) >= margin2)
                 };
+                #[cfg(test)]
+                tests::check_complete(
+                    pts,
+                    (p_idx, q_idx as usize),
+                    &sc.seen,
+                    self.tan_t,
+                    (complete(&sc.left), complete(&sc.right)),
+                );
                 match sc.near.test(p, q_idx, q, r2, (b0, b1), self.tan_t, known) {
                     None => continue,
                     Some(f) => found = f,
@@ -916,12 +924,7 @@ impl NearPoints {
         let pt = PairTest::new(p, q, tan_t);
         let lim = q2 * (1.0 + NEAR_EPS);
         let mut found = known;
-        let (b0, b1) = (
-            bins.0.div_euclid(BINS_PER_BUCKET),
-            bins.1.div_euclid(BINS_PER_BUCKET),
-        );
-        let first = if known.right { b0 - 1 } else { b0 - 3 };
-        let last = if known.left { b1 } else { b1 + 2 };
+        let (first, last) = bucket_window(bins, known);
         for b in first..=last {
             let b = b.rem_euclid(BUCKETS as i64) as usize;
             for r in &self.pts[self.start[b] as usize..self.start[b + 1] as usize] {
@@ -946,6 +949,20 @@ impl NearPoints {
         }
         Some(found)
     }
+}
+
+/// The buckets (unwrapped, first..=last) that can hold a point of the
+/// triangles of pq not in `known`, for q in bins `bins` (see
+/// [`NearPoints::test`]).
+#[inline]
+fn bucket_window(bins: (i64, i64), known: Known) -> (i64, i64) {
+    let (b0, b1) = (
+        bins.0.div_euclid(BINS_PER_BUCKET),
+        bins.1.div_euclid(BINS_PER_BUCKET),
+    );
+    let first = if known.right { b0 - 1 } else { b0 - 3 };
+    let last = if known.left { b1 } else { b1 + 2 };
+    (first, last)
 }
 
 /// Does r lie on the open segment pq? A float filter first: only
@@ -1391,6 +1408,128 @@ mod tests {
             &extra[..extra.len().min(10)],
             &missing[..missing.len().min(10)]
         );
+    }
+
+    thread_local! {
+        /// Whether [`check_complete`] checks (it is quadratic).
+        static CHECK_COMPLETE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    /// With [`CHECK_COMPLETE`] on: every point clearly inside a triangle of
+    /// the pair (or on its open segment) whose side the search calls
+    /// complete is among the points `seen`, whatever the test then finds.
+    pub(super) fn check_complete(
+        pts: &[Point],
+        (p_idx, q_idx): (usize, usize),
+        seen: &[(u32, u16, f64)],
+        tan_t: f64,
+        (left, right): (bool, bool),
+    ) {
+        if !CHECK_COMPLETE.with(|c| c.get()) || !(left || right) {
+            return;
+        }
+        let (p, q) = (pts[p_idx], pts[q_idx]);
+        let mut was_seen = vec![false; pts.len()];
+        for s in seen {
+            was_seen[s.0 as usize] = true;
+        }
+        for (k, &r) in pts.iter().enumerate() {
+            if k == p_idx || k == q_idx || was_seen[k] {
+                continue;
+            }
+            let through = point_in_segment_interior(p, q, r);
+            assert!(
+                !(left && (through || clearly_in_left_triangle(p, q, r, tan_t))),
+                "left of {p_idx}->{q_idx} called complete, point {k} unseen"
+            );
+            assert!(
+                !(right && (through || clearly_in_left_triangle(q, p, r, tan_t))),
+                "right of {p_idx}->{q_idx} called complete, point {k} unseen"
+            );
+        }
+    }
+
+    /// The explicit test over the points seen needs every point of the
+    /// triangle it calls empty: checked point by point on sets where the
+    /// search skips subtrees and stops early (uniform, a thin strip, a
+    /// cluster in a sparse background, the lattice), with or without a
+    /// witness in the end, and the result equal to brute force.
+    #[test]
+    fn sides_called_complete_hold_every_point_seen() {
+        let mut rng = Pcg64::seed_from_u64(5);
+        let mut sets = vec![uniform(600, 2)];
+        sets.push(
+            PointSet::new(
+                (0..600)
+                    .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 12.0))
+                    .collect(),
+            )
+            .unwrap(),
+        );
+        let mut pts: Vec<Point> = (0..300)
+            .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0))
+            .collect();
+        for _ in 0..300 {
+            pts.push(Point::new(
+                500.0 + rng.random::<f64>() * 5.0,
+                500.0 + rng.random::<f64>() * 5.0,
+            ));
+        }
+        sets.push(PointSet::new(pts).unwrap());
+        let lattice = (0..30)
+            .flat_map(|x| (0..20).map(move |y| Point::new(x as f64, y as f64)))
+            .collect();
+        sets.push(PointSet::new(lattice).unwrap());
+        CHECK_COMPLETE.with(|c| c.set(true));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        for ps in &sets {
+            let got = pool.install(|| diamond_candidates(ps));
+            same(&got, &brute(ps));
+        }
+        CHECK_COMPLETE.with(|c| c.set(false));
+    }
+
+    /// The bucket windows of the explicit test over the points seen hold
+    /// every direction of a triangle: for random q and r with r's angle
+    /// within theta of q's on either side (many near bin and bucket
+    /// boundaries), r's bucket is in the window of q's bins for that side.
+    #[test]
+    fn bucket_windows_hold_both_triangles() {
+        let theta = DIAMOND_ANGLE * (1.0 - 1e-9);
+        let bins = Bins::new(theta);
+        let mut rng = Pcg64::seed_from_u64(12);
+        let mut tight = [0usize; 4];
+        for i in 0..400_000 {
+            // q after p: direction in [-pi/2, pi/2].
+            let mut alpha = (rng.random::<f64>() - 0.5) * PI;
+            if i % 2 == 0 {
+                // Next to a bin boundary.
+                let k = (alpha / BIN_W).round();
+                alpha = k * BIN_W + (rng.random::<f64>() - 0.5) * 1e-7;
+            }
+            let cq = &bins.cells[PseudoCells::cell(alpha.sin(), alpha.cos())];
+            let q_bins = (cq.t0 as i64 - T0, cq.t1 as i64 - T0);
+            for left in [true, false] {
+                let beta = rng.random::<f64>() * theta;
+                let phi = if left { alpha + beta } else { alpha - beta };
+                let cr = &bins.cells[PseudoCells::cell(phi.sin(), phi.cos())];
+                let known = Known {
+                    left: !left,
+                    right: left,
+                };
+                let (first, last) = bucket_window(q_bins, known);
+                let b = cr.bucket as i64;
+                let inside = (first..=last).any(|w| w.rem_euclid(BUCKETS as i64) == b);
+                assert!(inside, "alpha {alpha} phi {phi}: bucket {b} not in {first}..={last}");
+                // How often the window's ends are reached.
+                let s = usize::from(!left) * 2;
+                tight[s] += usize::from(first.rem_euclid(BUCKETS as i64) == b);
+                tight[s + 1] += usize::from(last.rem_euclid(BUCKETS as i64) == b);
+            }
+        }
+        // The far ends (last bucket) are reached, so a narrower window fails
+        // here; the near ends carry a margin for cells next to a boundary.
+        assert!(tight[1] > 0 && tight[3] > 0, "{tight:?}");
     }
 
     /// The pair test decides exactly as `clearly_in_left_triangle`, on

@@ -42,7 +42,7 @@
 //! (no triangulation contains them). All convex hull edges are included.
 
 use crate::exact::angle::{fast_atan2, PseudoCells};
-use crate::exact::kd_tree::{KdTree, Node};
+use crate::exact::kd_tree::{KdTree, Node, LEAF};
 use crate::geometry::hull::hull_edges;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
 use crate::geometry::predicates::point_in_segment_interior;
@@ -722,23 +722,28 @@ impl Search<'_> {
             if nd.is_leaf() {
                 cnt(8);
                 let first = nd.start as usize;
-                for (k, &r) in pts[first..nd.end as usize].iter().enumerate() {
-                    let k = first + k;
-                    if k == p_idx {
-                        continue;
-                    }
+                let leaf = &pts[first..nd.end as usize];
+                // The cells and distances of the whole leaf first (no
+                // branch: the divisions overlap).
+                let mut cs = [0u16; LEAF];
+                let mut r2s = [0.0f64; LEAF];
+                for (j, r) in leaf.iter().enumerate() {
                     let (dx, dy) = (r.x - p.x, r.y - p.y);
-                    let c = PseudoCells::cell(dy, dx);
-                    let cb = &cells[c];
+                    cs[j] = PseudoCells::cell(dy, dx) as u16;
+                    r2s[j] = dx * dx + dy * dy;
+                }
+                for j in 0..leaf.len() {
+                    let k = first + j;
+                    let (c, r2) = (cs[j], r2s[j]);
+                    let cb = &cells[c as usize];
                     // Needed neither as a partner nor as a witness (its bins
                     // are settled, it is at least as far as the radius searched).
-                    if cb.mask & needed == 0 {
+                    if cb.mask & needed == 0 || k == p_idx {
                         continue;
                     }
-                    let r2 = dx * dx + dy * dy;
                     cnt(7);
                     self.bins.add_witness(cb, r2, &mut sc.left, &mut sc.right);
-                    sc.seen.push((k as u32, c as u16, r2));
+                    sc.seen.push((k as u32, c, r2));
                 }
             } else {
                 let a = NodeAt::of(tree, nd.first, p);

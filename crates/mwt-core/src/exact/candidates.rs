@@ -75,9 +75,7 @@ pub fn candidate_edges_in_tree(
             for i in 0..hull.len() {
                 out.push(Edge::new(hull[i] as u32, hull[(i + 1) % hull.len()] as u32));
             }
-            out.par_sort_unstable();
-            out.dedup();
-            Ok(out)
+            Ok(sorted_by_rows(tree.len(), out))
         }
         _ => {
             let n = tree.len();
@@ -92,6 +90,59 @@ pub fn candidate_edges_in_tree(
             Ok(all_pairs_of(&tree.pts))
         }
     }
+}
+
+/// `edges` (each `Edge::new`-normalised, indices below `n`) sorted and
+/// without duplicates: a counting sort by the first index, then each row
+/// (short: ~12 edges per point) sorted by the second, in parallel over
+/// bands of rows. The same list as a full sort and dedup, in linear time,
+/// and its writes go to rows near each other (a point's edges go to points
+/// near it in the tree order).
+pub fn sorted_by_rows(n: usize, edges: Vec<Edge>) -> Vec<Edge> {
+    let mut start = vec![0u32; n + 1];
+    for e in &edges {
+        start[e.0 as usize + 1] += 1;
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut second = vec![0u32; edges.len()];
+    let mut fill = start.clone();
+    for e in &edges {
+        let a = e.0 as usize;
+        second[fill[a] as usize] = e.1;
+        fill[a] += 1;
+    }
+    drop(fill);
+    drop(edges);
+    // Each row sorted in place, in parallel over bands of rows (a band's
+    // rows are contiguous in `second`).
+    const BAND: usize = 4096;
+    let mut bands = Vec::with_capacity(n.div_ceil(BAND));
+    let mut rest = &mut second[..];
+    for v0 in (0..n).step_by(BAND) {
+        let v1 = (v0 + BAND).min(n);
+        let (band, tail) = rest.split_at_mut((start[v1] - start[v0]) as usize);
+        bands.push((v0, band));
+        rest = tail;
+    }
+    bands.into_par_iter().for_each(|(v0, band)| {
+        let base = start[v0] as usize;
+        for v in v0..(v0 + BAND).min(n) {
+            band[start[v] as usize - base..start[v + 1] as usize - base].sort_unstable();
+        }
+    });
+    // Written at their final place, duplicates (from the hull edges) once.
+    let mut out = Vec::with_capacity(second.len());
+    for v in 0..n {
+        let row = &second[start[v] as usize..start[v + 1] as usize];
+        for (k, &b) in row.iter().enumerate() {
+            if k == 0 || row[k - 1] != b {
+                out.push(Edge(v as u32, b));
+            }
+        }
+    }
+    out
 }
 
 /// All pairs whose open segment contains no input point.
@@ -134,4 +185,35 @@ pub fn all_pairs_of(pts: &[Point]) -> Vec<Edge> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The row-wise counting sort gives the list a full sort and dedup gives,
+    /// with duplicates, empty rows and rows longer than a band's average.
+    #[test]
+    fn sorted_by_rows_is_sort_and_dedup() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        for n in [1usize, 2, 50, 9000] {
+            let edges: Vec<Edge> = (0..n * 7)
+                .filter_map(|_| {
+                    let a = rng.random_range(0..n as u32);
+                    let b = if rng.random::<f64>() < 0.1 {
+                        0
+                    } else {
+                        rng.random_range(0..n as u32)
+                    };
+                    (a != b).then(|| Edge::new(a, b))
+                })
+                .collect();
+            let mut want = edges.clone();
+            want.sort_unstable();
+            want.dedup();
+            assert_eq!(sorted_by_rows(n, edges), want, "n = {n}");
+        }
+    }
 }

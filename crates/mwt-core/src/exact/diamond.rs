@@ -488,8 +488,6 @@ struct Scratch {
     /// left and right sides.
     left: [f64; NTP],
     right: [f64; NTP],
-    /// Points seen: (tree index, pseudo-angle cell, squared distance).
-    seen: Vec<(u32, u16, f64)>,
     /// The pairs for the explicit test: (partner, squared distance, known sides).
     /// (partner, its target bins t0 and t1, squared distance, known sides).
     pairs: Vec<(u32, u8, u8, f64, Known)>,
@@ -507,7 +505,6 @@ impl Default for Scratch {
         Scratch {
             left: [f64::INFINITY; NTP],
             right: [f64::INFINITY; NTP],
-            seen: Vec::new(),
             pairs: Vec::new(),
             near: NearPoints::default(),
             heap: BinaryHeap::new(),
@@ -594,7 +591,7 @@ impl Search<'_> {
         let cells = &self.bins.cells;
         sc.left.fill(f64::INFINITY);
         sc.right.fill(f64::INFINITY);
-        sc.seen.clear();
+        sc.near.clear();
         sc.heap.clear();
         let bb = &self.bbox;
         let to_boundary = (p.x - bb.x0)
@@ -659,10 +656,9 @@ impl Search<'_> {
                     // The angles and distances of the points seen, for the
                     // bisections below (exact angles: rarely needed).
                     sc.all.clear();
-                    sc.all.extend(sc.seen.iter().map(|s| {
-                        let r = pts[s.0 as usize];
+                    sc.all.extend(sc.near.iter().map(|r| {
                         let phi = fast_atan2(r.y - p.y, r.x - p.x);
-                        (if phi < 0.0 { phi + 2.0 * PI } else { phi }, s.2.sqrt())
+                        (if phi < 0.0 { phi + 2.0 * PI } else { phi }, r.r2.sqrt())
                     }));
                 }
                 // A bin once settled stays settled: reach is fixed and the
@@ -743,7 +739,17 @@ impl Search<'_> {
                     }
                     cnt(7);
                     self.bins.add_witness(cb, r2, &mut sc.left, &mut sc.right);
-                    sc.seen.push((k as u32, c, r2));
+                    let r = leaf[j];
+                    sc.near.push(
+                        cb.bucket,
+                        NearPoint {
+                            r2,
+                            x: r.x,
+                            y: r.y,
+                            idx: k as u32,
+                            cell: c,
+                        },
+                    );
                 }
             } else {
                 let a = NodeAt::of(tree, nd.first, p);
@@ -760,8 +766,9 @@ impl Search<'_> {
         // The partners the bins do not kill get the explicit test, told
         // which of their triangles the bins already prove to hold a point.
         sc.pairs.clear();
-        for &(q_idx, c, r2) in &sc.seen {
-            let q = pts[q_idx as usize];
+        for r in sc.near.iter() {
+            let (q_idx, c, r2) = (r.idx, r.cell, r.r2);
+            let q = Point::new(r.x, r.y);
             if (q.x, q.y) <= (p.x, p.y) {
                 continue;
             }
@@ -780,7 +787,6 @@ impl Search<'_> {
         if sc.pairs.is_empty() {
             return;
         }
-        sc.near.fill(&sc.seen, pts, cells);
         for &(q_idx, t0, t1, r2, known) in &sc.pairs {
             let q = pts[q_idx as usize];
             cnt(0);
@@ -801,7 +807,7 @@ impl Search<'_> {
                 tests::check_complete(
                     pts,
                     (p_idx, q_idx as usize),
-                    &sc.seen,
+                    &sc.near.iter().map(|r| r.idx).collect::<Vec<_>>(),
                     self.tan_t,
                     (complete(&sc.left), complete(&sc.right)),
                 );
@@ -840,9 +846,9 @@ const BINS_PER_BUCKET: i64 = (BINS / BUCKETS) as i64;
 /// precisely: b = floor(blo / 4) with blo in (angle / BIN_W - 2, angle /
 /// BIN_W], so angle / bucket width - 0.5 < b + 1 and b <= angle / bucket width.
 struct NearPoints {
-    /// Bucket b holds `pts[start[b]..start[b + 1]]`.
-    start: [u32; BUCKETS + 1],
-    pts: Vec<NearPoint>,
+    buckets: [Vec<NearPoint>; BUCKETS],
+    /// The buckets sorted by distance so far (sorted when first needed).
+    sorted: u32,
 }
 
 #[derive(Clone, Copy)]
@@ -851,52 +857,37 @@ struct NearPoint {
     r2: f64,
     x: f64,
     y: f64,
+    /// Tree index.
     idx: u32,
+    /// Pseudo-angle cell of its direction from p.
+    cell: u16,
 }
 
 impl Default for NearPoints {
     fn default() -> Self {
         NearPoints {
-            start: [0; BUCKETS + 1],
-            pts: Vec::new(),
+            buckets: std::array::from_fn(|_| Vec::new()),
+            sorted: 0,
         }
     }
 }
 
 impl NearPoints {
-    fn fill(&mut self, seen: &[(u32, u16, f64)], pts: &[Point], cells: &[CellBins]) {
-        let bucket = |c: u16| cells[c as usize].bucket as usize;
-        self.start = [0; BUCKETS + 1];
-        for s in seen {
-            self.start[bucket(s.1) + 1] += 1;
+    fn clear(&mut self) {
+        for b in &mut self.buckets {
+            b.clear();
         }
-        for b in 0..BUCKETS {
-            self.start[b + 1] += self.start[b];
-        }
-        let mut fill: [u32; BUCKETS] = self.start[..BUCKETS].try_into().unwrap();
-        self.pts.clear();
-        let zero = NearPoint {
-            r2: 0.0,
-            x: 0.0,
-            y: 0.0,
-            idx: 0,
-        };
-        self.pts.resize(seen.len(), zero);
-        for s in seen {
-            let b = bucket(s.1);
-            let r = pts[s.0 as usize];
-            self.pts[fill[b] as usize] = NearPoint {
-                r2: s.2,
-                x: r.x,
-                y: r.y,
-                idx: s.0,
-            };
-            fill[b] += 1;
-        }
-        for b in 0..BUCKETS {
-            let bucket = &mut self.pts[self.start[b] as usize..self.start[b + 1] as usize];
-            bucket.sort_unstable_by_key(|r| r.r2.to_bits());
-        }
+        self.sorted = 0;
+    }
+
+    #[inline]
+    fn push(&mut self, bucket: u8, r: NearPoint) {
+        self.buckets[bucket as usize].push(r);
+    }
+
+    /// Every point seen (in no particular order).
+    fn iter(&self) -> impl Iterator<Item = &NearPoint> {
+        self.buckets.iter().flatten()
     }
 
     /// The explicit test of pq (q at squared distance `q2`, its direction in
@@ -917,7 +908,7 @@ impl NearPoints {
     /// (phi = alpha) is in both windows.
     #[allow(clippy::too_many_arguments)]
     fn test(
-        &self,
+        &mut self,
         p: Point,
         q_idx: u32,
         q: Point,
@@ -932,7 +923,11 @@ impl NearPoints {
         let (first, last) = bucket_window(bins, known);
         for b in first..=last {
             let b = b.rem_euclid(BUCKETS as i64) as usize;
-            for r in &self.pts[self.start[b] as usize..self.start[b + 1] as usize] {
+            if self.sorted >> b & 1 == 0 {
+                self.buckets[b].sort_unstable_by_key(|r| r.r2.to_bits());
+                self.sorted |= 1 << b;
+            }
+            for r in &self.buckets[b] {
                 if r.r2 > lim {
                     break;
                 }
@@ -1426,7 +1421,7 @@ mod tests {
     pub(super) fn check_complete(
         pts: &[Point],
         (p_idx, q_idx): (usize, usize),
-        seen: &[(u32, u16, f64)],
+        seen: &[u32],
         tan_t: f64,
         (left, right): (bool, bool),
     ) {
@@ -1435,8 +1430,8 @@ mod tests {
         }
         let (p, q) = (pts[p_idx], pts[q_idx]);
         let mut was_seen = vec![false; pts.len()];
-        for s in seen {
-            was_seen[s.0 as usize] = true;
+        for &k in seen {
+            was_seen[k as usize] = true;
         }
         for (k, &r) in pts.iter().enumerate() {
             if k == p_idx || k == q_idx || was_seen[k] {

@@ -6,6 +6,7 @@
 //! Unlike a uniform grid it adapts to clustered inputs.
 
 use crate::geometry::points::Point;
+use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// Most points in a leaf.
@@ -52,9 +53,31 @@ pub struct KdTree {
     pub nodes: Vec<Node>,
 }
 
+/// A point with its input index, as the build moves it.
+#[derive(Clone, Copy)]
+struct Rec {
+    x: f64,
+    y: f64,
+    i: u32,
+}
+
 impl KdTree {
+    /// Breadth-first, one level at a time; the nodes of a level own
+    /// disjoint ranges of the points, so a level's splits run in parallel
+    /// (the result does not depend on the thread count: each split is the
+    /// same selection on the same range). The points move as records
+    /// (coordinates and index), so the selections compare without
+    /// indirection.
     pub fn new(input: &[Point]) -> Self {
-        let mut order: Vec<u32> = (0..input.len() as u32).collect();
+        let mut recs: Vec<Rec> = input
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Rec {
+                x: p.x,
+                y: p.y,
+                i: i as u32,
+            })
+            .collect();
         let mut nodes = vec![Node {
             x0: 0.0,
             y0: 0.0,
@@ -64,49 +87,49 @@ impl KdTree {
             end: input.len() as u32,
             first: 0,
         }];
-        // Breadth-first: children are appended in pairs.
-        let mut k = 0;
-        while k < nodes.len() {
-            let (s, e) = (nodes[k].start as usize, nodes[k].end as usize);
-            let slice = &mut order[s..e];
-            let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-            for &i in slice.iter() {
-                let p = input[i as usize];
-                x0 = x0.min(p.x);
-                y0 = y0.min(p.y);
-                x1 = x1.max(p.x);
-                y1 = y1.max(p.y);
+        let mut level = 0..1;
+        while !level.is_empty() {
+            // The ranges of this level's nodes are consecutive (children are
+            // appended in pairs, in their parents' order), from level.start.
+            let mut slices = Vec::with_capacity(level.len());
+            let mut rest = &mut recs[nodes[level.start].start as usize..];
+            for k in level.clone() {
+                let len = (nodes[k].end - nodes[k].start) as usize;
+                let (head, tail) = rest.split_at_mut(len);
+                slices.push(head);
+                rest = tail;
             }
-            let node = &mut nodes[k];
-            (node.x0, node.y0, node.x1, node.y1) = (x0, y0, x1, y1);
-            if e - s > LEAF {
-                let by_x = x1 - x0 >= y1 - y0;
-                // Total order (coordinate, other coordinate, index): deterministic.
-                let key = |&a: &u32, &b: &u32| -> Ordering {
-                    let (p, q) = (input[a as usize], input[b as usize]);
-                    let (pa, qa) = if by_x { (p.x, q.x) } else { (p.y, q.y) };
-                    let (pb, qb) = if by_x { (p.y, q.y) } else { (p.x, q.x) };
-                    pa.total_cmp(&qa).then(pb.total_cmp(&qb)).then(a.cmp(&b))
-                };
-                let mid = (e - s) / 2;
-                slice.select_nth_unstable_by(mid, key);
+            let split: Vec<([f64; 4], bool)> = slices
+                .into_par_iter()
+                .with_min_len(16)
+                .map(|slice| split_node(slice))
+                .collect();
+            let next = nodes.len();
+            for (k, (bx, split)) in level.clone().zip(split) {
                 let first = nodes.len() as u32;
-                nodes[k].first = first;
-                for (a, b) in [(s, s + mid), (s + mid, e)] {
-                    nodes.push(Node {
-                        x0: 0.0,
-                        y0: 0.0,
-                        x1: 0.0,
-                        y1: 0.0,
-                        start: a as u32,
-                        end: b as u32,
-                        first: 0,
-                    });
+                let node = &mut nodes[k];
+                (node.x0, node.y0, node.x1, node.y1) = (bx[0], bx[1], bx[2], bx[3]);
+                if split {
+                    let (s, e) = (node.start as usize, node.end as usize);
+                    let mid = s + (e - s) / 2;
+                    node.first = first;
+                    for (a, b) in [(s, mid), (mid, e)] {
+                        nodes.push(Node {
+                            x0: 0.0,
+                            y0: 0.0,
+                            x1: 0.0,
+                            y1: 0.0,
+                            start: a as u32,
+                            end: b as u32,
+                            first: 0,
+                        });
+                    }
                 }
             }
-            k += 1;
+            level = next..nodes.len();
         }
-        let pts = order.iter().map(|&i| input[i as usize]).collect();
+        let pts = recs.iter().map(|r| Point::new(r.x, r.y)).collect();
+        let order = recs.iter().map(|r| r.i).collect();
         KdTree { pts, order, nodes }
     }
 
@@ -169,10 +192,101 @@ impl KdTree {
     }
 }
 
+/// One node of the build: the tight box of its points and, if it has more
+/// than [`LEAF`], its points split at the median across the longer side.
+fn split_node(slice: &mut [Rec]) -> ([f64; 4], bool) {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for r in slice.iter() {
+        x0 = x0.min(r.x);
+        y0 = y0.min(r.y);
+        x1 = x1.max(r.x);
+        y1 = y1.max(r.y);
+    }
+    let split = slice.len() > LEAF;
+    if split {
+        let by_x = x1 - x0 >= y1 - y0;
+        // Total order (coordinate, other coordinate, index): deterministic.
+        let key = |a: &Rec, b: &Rec| -> Ordering {
+            let (pa, qa) = if by_x { (a.x, b.x) } else { (a.y, b.y) };
+            let (pb, qb) = if by_x { (a.y, b.y) } else { (a.x, b.x) };
+            pa.total_cmp(&qa).then(pb.total_cmp(&qb)).then(a.i.cmp(&b.i))
+        };
+        let mid = slice.len() / 2;
+        slice.select_nth_unstable_by(mid, key);
+    }
+    ([x0, y0, x1, y1], split)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::test_support::uniform;
+
+    /// The first build: sequential, breadth-first, selecting on indices
+    /// into the input. The level-parallel build must give the same tree.
+    fn reference_build(input: &[Point]) -> (Vec<u32>, Vec<(u32, u32, u32, [f64; 4])>) {
+        let mut order: Vec<u32> = (0..input.len() as u32).collect();
+        let mut nodes = vec![(0u32, input.len() as u32, 0u32, [0.0; 4])];
+        let mut k = 0;
+        while k < nodes.len() {
+            let (s, e) = (nodes[k].0 as usize, nodes[k].1 as usize);
+            let slice = &mut order[s..e];
+            let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+            for &i in slice.iter() {
+                let p = input[i as usize];
+                (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+            }
+            nodes[k].3 = [x0, y0, x1, y1];
+            if e - s > LEAF {
+                let by_x = x1 - x0 >= y1 - y0;
+                let key = |&a: &u32, &b: &u32| -> Ordering {
+                    let (p, q) = (input[a as usize], input[b as usize]);
+                    let (pa, qa) = if by_x { (p.x, q.x) } else { (p.y, q.y) };
+                    let (pb, qb) = if by_x { (p.y, q.y) } else { (p.x, q.x) };
+                    pa.total_cmp(&qa).then(pb.total_cmp(&qb)).then(a.cmp(&b))
+                };
+                let mid = (e - s) / 2;
+                slice.select_nth_unstable_by(mid, key);
+                nodes[k].2 = nodes.len() as u32;
+                nodes.push((s as u32, (s + mid) as u32, 0, [0.0; 4]));
+                nodes.push(((s + mid) as u32, e as u32, 0, [0.0; 4]));
+            }
+            k += 1;
+        }
+        (order, nodes)
+    }
+
+    #[test]
+    fn same_tree_as_the_sequential_indirect_build_whatever_the_threads() {
+        // Uniform, duplicated coordinates (ties broken by the index), lattice.
+        let mut sets = vec![uniform(20_000, 4).points().to_vec()];
+        sets.push(
+            (0..5000)
+                .map(|i| Point::new((i % 7) as f64, ((i * 31) % 11) as f64 + i as f64 * 1e-3))
+                .collect(),
+        );
+        sets.push((0..3000).map(|i| Point::new((i % 60) as f64, (i / 60) as f64)).collect());
+        for pts in &sets {
+            let (order, nodes) = reference_build(pts);
+            for threads in [1, 2, 3] {
+                let t = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| KdTree::new(pts));
+                assert_eq!(t.order, order);
+                let got: Vec<_> = t
+                    .nodes
+                    .iter()
+                    .map(|n| (n.start, n.end, n.first, [n.x0, n.y0, n.x1, n.y1]))
+                    .collect();
+                assert_eq!(got, nodes);
+                for (k, &i) in order.iter().enumerate() {
+                    assert_eq!(t.pts[k], pts[i as usize]);
+                }
+            }
+        }
+    }
 
     #[test]
     fn box_query_finds_exactly_the_points_in_the_box() {

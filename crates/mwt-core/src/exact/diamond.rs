@@ -285,8 +285,16 @@ fn tix(b: usize) -> usize {
     (b + T0 as usize) % BINS
 }
 
-/// Bins within reach of a witness for bin 0's left side (bins 0..=8), as a mask.
-const SIDE_SPAN: u64 = (1u64 << 9) - 1;
+/// Bins past a bin within reach of a witness for its side: a witness for
+/// bin b's left side is in bins b..=b + 8, for its right side in b - 8..=b.
+const SIDE_BINS: u32 = 8;
+
+/// A mask over target indices t as a mask over bins (`tix` inverted: bit
+/// t is bin (t - T0) mod BINS).
+#[inline]
+fn bins_of_t(m: u64) -> u64 {
+    m.rotate_left((BINS as i64 - T0) as u32)
+}
 
 /// What a direction in one pseudo-angle cell ([`PseudoCells`]) means for
 /// the bins, computed once from the cell's true angles [lo, hi]:
@@ -661,32 +669,36 @@ impl Search<'_> {
                         (if phi < 0.0 { phi + 2.0 * PI } else { phi }, r.r2.sqrt())
                     }));
                 }
+                // The target bins' states as masks over t (no branches),
+                // then in bin numbers (`bins_of_t`).
+                let reach_t = reach.unwrap_or([f64::INFINITY; NT]);
+                let (mut dead_t, mut left_open_t, mut right_open_t) = (0u64, 0u64, 0u64);
+                for t in 0..NT {
+                    let (l, r) = (sc.left[t], sc.right[t]);
+                    let dead = (reach_t[t] < searched2) | (l.max(r) < searched2);
+                    dead_t |= u64::from(dead) << t;
+                    left_open_t |= u64::from(l >= searched2) << t;
+                    right_open_t |= u64::from(r >= searched2) << t;
+                }
                 // A bin once settled stays settled: reach is fixed and the
                 // kill distances only shrink as witnesses are added.
-                let mut open = !settled;
-                while open != 0 {
-                    let b = open.trailing_zeros() as usize;
-                    open &= open - 1;
-                    let t = tix(b);
-                    let by_bounds = reach.is_some_and(|r| r[t] < searched2)
-                        || sc.left[t].max(sc.right[t]) < searched2;
-                    let bisected = !by_bounds
-                        && refine_now
-                        && {
-                            let lo = b as f64 * BIN_W;
-                            sc.wit.clear();
-                            sc.wit.extend(
-                                sc.all
-                                    .iter()
-                                    .filter(|s| wrap(s.0 - lo).abs() <= BIN_W + theta + 1e-6),
-                            );
-                            interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4)
-                        };
-                    if by_bounds || bisected {
-                        settled |= 1 << b;
-                    }
-                    if bisected {
-                        bisected_t |= 1 << t;
+                settled |= bins_of_t(dead_t);
+                if refine_now {
+                    let mut open = !settled;
+                    while open != 0 {
+                        let b = open.trailing_zeros() as usize;
+                        open &= open - 1;
+                        let lo = b as f64 * BIN_W;
+                        sc.wit.clear();
+                        sc.wit.extend(
+                            sc.all
+                                .iter()
+                                .filter(|s| wrap(s.0 - lo).abs() <= BIN_W + theta + 1e-6),
+                        );
+                        if interval_done(bb, p, lo, BIN_W, searched, &sc.wit, &self.kill, 4) {
+                            settled |= 1 << b;
+                            bisected_t |= 1 << tix(b);
+                        }
                     }
                 }
                 if settled == !0 {
@@ -695,19 +707,15 @@ impl Search<'_> {
                 }
                 if searched2 >= prune_from2 {
                     complete2 = prune_from2;
-                    needed = 0;
-                    let mut open = !settled;
-                    while open != 0 {
-                        let b = open.trailing_zeros() as usize;
-                        open &= open - 1;
-                        let t = tix(b);
-                        needed |= 1 << b;
-                        if sc.left[t] >= searched2 {
-                            needed |= SIDE_SPAN.rotate_left(b as u32);
-                        }
-                        if sc.right[t] >= searched2 {
-                            needed |= SIDE_SPAN.rotate_left(((b + BINS - 8) % BINS) as u32);
-                        }
+                    // The open bins, and the bins within reach of a witness
+                    // for an open bin's side not killed within the radius:
+                    // b..=b + 8 on the left, b - 8..=b on the right.
+                    let open = !settled;
+                    let left_open = open & bins_of_t(left_open_t);
+                    let right_open = open & bins_of_t(right_open_t);
+                    needed = open;
+                    for k in 0..=SIDE_BINS {
+                        needed |= left_open.rotate_left(k) | right_open.rotate_right(k);
                     }
                 }
             }

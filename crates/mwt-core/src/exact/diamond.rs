@@ -626,7 +626,6 @@ impl Search<'_> {
         // without a push and a pop), else the heap's nearest.
         let mut next = Some(NodeAt { d2b: 0, node: 0 });
         while let Some(NodeAt { d2b, node }) = next.take().or_else(|| sc.heap.pop().map(|r| r.0)) {
-            cnt(6);
             let d2 = f64::from_bits(d2b);
             if d2 > searched2 {
                 // Every point closer than d has been seen or lies in a skipped subtree.
@@ -658,9 +657,7 @@ impl Search<'_> {
                     }
                     reach = Some(r);
                 }
-                cnt(9);
                 if refine_now {
-                    cnt(10);
                     // The angles and distances of the points seen, for the
                     // bisections below (exact angles: rarely needed).
                     sc.all.clear();
@@ -724,7 +721,6 @@ impl Search<'_> {
                 continue;
             }
             if nd.is_leaf() {
-                cnt(8);
                 let first = nd.start as usize;
                 let leaf = &pts[first..nd.end as usize];
                 // The cells and distances of the whole leaf first (no
@@ -745,7 +741,6 @@ impl Search<'_> {
                     if cb.mask & needed == 0 || k == p_idx {
                         continue;
                     }
-                    cnt(7);
                     self.bins.add_witness(cb, r2, &mut sc.left, &mut sc.right);
                     let r = leaf[j];
                     sc.near.push(
@@ -797,9 +792,6 @@ impl Search<'_> {
         }
         for &(q_idx, t0, t1, r2, known) in &sc.pairs {
             let q = pts[q_idx as usize];
-            cnt(0);
-            if known.left { cnt(1); }
-            if known.right { cnt(2); }
             let mut found = known;
             if t0 != NO_BIN {
                 let (b0, b1) = (t0 as i64 - T0, t1 as i64 - T0);
@@ -824,15 +816,11 @@ impl Search<'_> {
                     Some(f) => found = f,
                 }
                 if (!found.left && complete(&sc.left)) || (!found.right && complete(&sc.right)) {
-                    cnt(3);
                     out.push(Edge::new(p_idx as u32, q_idx));
                     continue;
                 }
             }
-            cnt(12);
-            if r2 >= prune_from2 { cnt(13); }
             if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, found) {
-                cnt(3);
                 out.push(Edge::new(p_idx as u32, q_idx));
             }
         }
@@ -939,7 +927,6 @@ impl NearPoints {
                 if r.r2 > lim {
                     break;
                 }
-                cnt(11);
                 if r.idx == q_idx {
                     continue;
                 }
@@ -1221,7 +1208,6 @@ fn survives_explicit(
         // Short pair: the grid cells under the box.
         return survives_in_box(grid, pts, p_idx, q_idx, tan_t, known, (lx, ly, hx, hy));
     }
-    cnt(5);
     let eps = 1e-9 * ((q.x - p.x).abs() + (q.y - p.y).abs());
     let ends = (p_idx, q_idx);
     // A scan that finds its triangle empty has seen every point of the
@@ -1259,7 +1245,6 @@ fn survives_in_box(
             return false;
         }
         let r = pts[i];
-        cnt(4);
         if on_open_segment(p, q, r) {
             return true;
         }
@@ -1710,12 +1695,4 @@ mod timing {
             );
         }
     }
-}
-
-pub static CNT: [std::sync::atomic::AtomicU64; 16] = [const { std::sync::atomic::AtomicU64::new(0) }; 16];
-#[inline]
-#[allow(unexpected_cfgs)]
-fn cnt(_i: usize) {
-    #[cfg(counts)]
-    CNT[_i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }

@@ -102,7 +102,7 @@ impl KdTree {
             let split: Vec<([f64; 4], bool)> = slices
                 .into_par_iter()
                 .with_min_len(16)
-                .map(|slice| split_node(slice))
+                .map(split_node)
                 .collect();
             let next = nodes.len();
             for (k, (bx, split)) in level.clone().zip(split) {
@@ -209,7 +209,9 @@ fn split_node(slice: &mut [Rec]) -> ([f64; 4], bool) {
         let key = |a: &Rec, b: &Rec| -> Ordering {
             let (pa, qa) = if by_x { (a.x, b.x) } else { (a.y, b.y) };
             let (pb, qb) = if by_x { (a.y, b.y) } else { (a.x, b.x) };
-            pa.total_cmp(&qa).then(pb.total_cmp(&qb)).then(a.i.cmp(&b.i))
+            pa.total_cmp(&qa)
+                .then(pb.total_cmp(&qb))
+                .then(a.i.cmp(&b.i))
         };
         let mid = slice.len() / 2;
         slice.select_nth_unstable_by(mid, key);
@@ -224,7 +226,10 @@ mod tests {
 
     /// The first build: sequential, breadth-first, selecting on indices
     /// into the input. The level-parallel build must give the same tree.
-    fn reference_build(input: &[Point]) -> (Vec<u32>, Vec<(u32, u32, u32, [f64; 4])>) {
+    /// A node as (start, end, first child, box).
+    type PlainNode = (u32, u32, u32, [f64; 4]);
+
+    fn reference_build(input: &[Point]) -> (Vec<u32>, Vec<PlainNode>) {
         let mut order: Vec<u32> = (0..input.len() as u32).collect();
         let mut nodes = vec![(0u32, input.len() as u32, 0u32, [0.0; 4])];
         let mut k = 0;
@@ -265,7 +270,11 @@ mod tests {
                 .map(|i| Point::new((i % 7) as f64, ((i * 31) % 11) as f64 + i as f64 * 1e-3))
                 .collect(),
         );
-        sets.push((0..3000).map(|i| Point::new((i % 60) as f64, (i / 60) as f64)).collect());
+        sets.push(
+            (0..3000)
+                .map(|i| Point::new((i % 60) as f64, (i / 60) as f64))
+                .collect(),
+        );
         for pts in &sets {
             let (order, nodes) = reference_build(pts);
             for threads in [1, 2, 3] {

@@ -60,7 +60,7 @@ mod tests;
 
 use bins::{bins_of_t, tix, Bins, NO_BIN, NT, NTP, SIDE_BINS, T0, TARGET};
 use boundary::{box_corners, exit_distance, interval_done, reach_from, wrap, KillTable};
-use near::{NearPoint, NearPoints, NEAR_EPS};
+use near::{Near, NearPoint, NearPoints, NEAR_EPS};
 pub(crate) use pair_test::box_meets_triangle;
 use pair_test::{survives_explicit, Known};
 
@@ -473,12 +473,17 @@ impl Search<'_> {
                     (complete(&sc.left), complete(&sc.right)),
                 );
                 match sc.near.test(p, q_idx, q, r2, (b0, b1), self.tan_t, known) {
-                    None => continue,
-                    Some(f) => found = f,
-                }
-                if (!found.left && complete(&sc.left)) || (!found.right && complete(&sc.right)) {
-                    out.push(Edge::new(p_idx as u32, q_idx));
-                    continue;
+                    Near::Killed => continue,
+                    Near::Found(f) => {
+                        found = f;
+                        if (!found.left && complete(&sc.left))
+                            || (!found.right && complete(&sc.right))
+                        {
+                            out.push(Edge::new(p_idx as u32, q_idx));
+                            continue;
+                        }
+                    }
+                    Near::Crowded => {}
                 }
             }
             if survives_explicit(tree, &self.grid, p_idx, q_idx as usize, self.tan_t, found) {

@@ -16,6 +16,17 @@ pub(super) const NEAR_EPS: f64 = 1e-9;
 /// [b - 0.5, b + 1) bucket widths past the start of its bucket b... more
 /// precisely: b = floor(blo / 4) with blo in (angle / BIN_W - 2, angle /
 /// BIN_W], so angle / bucket width - 0.5 < b + 1 and b <= angle / bucket width.
+/// Most points in the buckets of one explicit test over the points seen
+/// (uniform points: 20-35).
+pub(super) const CROWDED: usize = 64;
+
+/// What [`NearPoints::test`] found.
+pub(super) enum Near {
+    Killed,
+    Found(Known),
+    Crowded,
+}
+
 pub(super) struct NearPoints {
     pub(super) buckets: [Vec<NearPoint>; BUCKETS],
     /// The buckets sorted by distance so far (sorted when first needed).
@@ -62,10 +73,12 @@ impl NearPoints {
     }
 
     /// The explicit test of pq (q at squared distance `q2`, its direction in
-    /// bins `bins` = (first, last), unwrapped) over these points: `None` if
-    /// a point lies on the open segment pq or both triangles hold a point
-    /// clearly inside (a side in `known` counts as holding one), else the
-    /// sides found holding one. The decisions are those of
+    /// bins `bins` = (first, last), unwrapped) over these points: `Killed`
+    /// if a point lies on the open segment pq or both triangles hold a
+    /// point clearly inside (a side in `known` counts as holding one), else
+    /// the sides found holding one; `Crowded` (nothing tested) if its
+    /// buckets hold more than [`CROWDED`] points (dense clusters: the scan
+    /// of the tree nodes meeting the triangles costs less there). The decisions are those of
     /// [`survives_in_box`], point by point, over every point seen that can
     /// lie in a triangle still open: every point of pq's triangles (and of
     /// the open segment) is closer to p than q (no point of a triangle is
@@ -87,13 +100,18 @@ impl NearPoints {
         bins: (i64, i64),
         tan_t: f64,
         known: Known,
-    ) -> Option<Known> {
+    ) -> Near {
+        let (first, last) = bucket_window(bins, known);
+        let bucket = |b: i64| b.rem_euclid(BUCKETS as i64) as usize;
+        let crowd: usize = (first..=last).map(|b| self.buckets[bucket(b)].len()).sum();
+        if crowd > CROWDED {
+            return Near::Crowded;
+        }
         let pt = PairTest::new(p, q, tan_t);
         let lim = q2 * (1.0 + NEAR_EPS);
         let mut found = known;
-        let (first, last) = bucket_window(bins, known);
         for b in first..=last {
-            let b = b.rem_euclid(BUCKETS as i64) as usize;
+            let b = bucket(b);
             if self.sorted >> b & 1 == 0 {
                 self.buckets[b].sort_unstable_by_key(|r| r.r2.to_bits());
                 self.sorted |= 1 << b;
@@ -107,17 +125,17 @@ impl NearPoints {
                 }
                 let rp = Point::new(r.x, r.y);
                 if on_open_segment(p, q, rp) {
-                    return None;
+                    return Near::Killed;
                 }
                 let (in_left, in_right) = pt.sides(rp);
                 found.left |= in_left;
                 found.right |= in_right;
                 if found.left && found.right {
-                    return None;
+                    return Near::Killed;
                 }
             }
         }
-        Some(found)
+        Near::Found(found)
     }
 }
 

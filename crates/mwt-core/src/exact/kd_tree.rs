@@ -89,15 +89,19 @@ impl KdTree {
         }];
         let mut level = 0..1;
         while !level.is_empty() {
-            // The ranges of this level's nodes are consecutive (children are
-            // appended in pairs, in their parents' order), from level.start.
+            // The ranges of this level's nodes are in increasing order
+            // (children are appended in pairs, in their parents' order), with
+            // gaps where a node of the level above was a leaf.
             let mut slices = Vec::with_capacity(level.len());
-            let mut rest = &mut recs[nodes[level.start].start as usize..];
+            let mut rest = &mut recs[..];
+            let mut at = 0;
             for k in level.clone() {
-                let len = (nodes[k].end - nodes[k].start) as usize;
-                let (head, tail) = rest.split_at_mut(len);
+                let (s, e) = (nodes[k].start as usize, nodes[k].end as usize);
+                let (_, tail) = rest.split_at_mut(s - at);
+                let (head, tail) = tail.split_at_mut(e - s);
                 slices.push(head);
                 rest = tail;
+                at = e;
             }
             let split: Vec<([f64; 4], bool)> = slices
                 .into_par_iter()
@@ -275,6 +279,11 @@ mod tests {
                 .map(|i| Point::new((i % 60) as f64, (i / 60) as f64))
                 .collect(),
         );
+        // Sizes whose levels mix leaves and split nodes (9 points split, 8
+        // do not), so a level's ranges have gaps.
+        for n in [9, 17, 130, 777, 1000] {
+            sets.push(uniform(n, n as u64).points().to_vec());
+        }
         for pts in &sets {
             let (order, nodes) = reference_build(pts);
             for threads in [1, 2, 3] {

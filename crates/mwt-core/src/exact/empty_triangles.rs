@@ -29,6 +29,7 @@ impl EmptyTriangles {
     /// The triangles are listed in the order of their smallest-index edge
     /// (the same order whatever the number of threads).
     pub fn build(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Self {
+        let mut ts = std::time::Instant::now();
         let pts = &tree.pts[..];
         const CHUNK: usize = 1024;
         let m = g.edges.len();
@@ -100,6 +101,7 @@ impl EmptyTriangles {
                 slots.extend(part);
             }
         }
+        super::stage("triangle scan", &mut ts);
         // Triangle lists per slot (counting sort).
         let mut start = vec![0u32; 2 * m + 1];
         for t in &slots {
@@ -168,12 +170,18 @@ impl EmptyTriangles {
 fn is_empty(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
     let pts = &tree.pts;
     let [a, b, c] = tri.map(|i| pts[i]);
-    let (lx, ly) = (a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y));
-    let (hx, hy) = (a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y));
-    if grid.count_in_box(lx, ly, hx, hy) > TREE_FROM {
+    let span = grid.box_cells(
+        a.x.min(b.x).min(c.x),
+        a.y.min(b.y).min(c.y),
+        a.x.max(b.x).max(c.x),
+        a.y.max(b.y).max(c.y),
+    );
+    let [ax, bx, ay, by] = span;
+    let count: usize = (ay..=by).map(|iy| grid.row_items(iy, ax, bx).len()).sum();
+    if count > TREE_FROM {
         is_empty_in_tree(tree, tri)
     } else {
-        is_empty_in_grid(tree, grid, tri)
+        is_empty_in_cells(tree, grid, tri, span)
     }
 }
 
@@ -190,20 +198,33 @@ fn strictly_inside(pts: &[Point], tri: [usize; 3], k: usize) -> bool {
         && orient(c, a, p) == Ordering::Greater
 }
 
-/// [`is_empty`] over the grid cells under the triangle, row by row
-/// ([`RangeGrid::any_in_convex`]), with a floating-point filter in front of
-/// the exact orientation tests ([`InsideTest`]).
+/// [`is_empty`] over the grid cells under the triangle's box, with a
+/// floating-point filter in front of the exact orientation tests
+/// ([`InsideTest`]).
+#[cfg(test)]
 fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
-    let pts = &tree.pts;
-    let test = InsideTest::new(pts, tri);
-    let [a, b, c] = test.v;
-    !grid.any_in_box(
+    let [a, b, c] = tri.map(|i| tree.pts[i]);
+    let span = grid.box_cells(
         a.x.min(b.x).min(c.x),
         a.y.min(b.y).min(c.y),
         a.x.max(b.x).max(c.x),
         a.y.max(b.y).max(c.y),
-        |k| test.strictly_inside(pts, k as usize),
-    )
+    );
+    is_empty_in_cells(tree, grid, tri, span)
+}
+
+/// [`is_empty_in_grid`] over the cells `span` = [ax, bx, ay, by] (inclusive)
+/// already computed: one slice of points per row of cells.
+#[inline]
+fn is_empty_in_cells(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3], span: [usize; 4]) -> bool {
+    let pts = &tree.pts;
+    let test = InsideTest::new(pts, tri);
+    let [ax, bx, ay, by] = span;
+    (ay..=by).all(|iy| {
+        grid.row_items(iy, ax, bx)
+            .iter()
+            .all(|&k| !test.strictly_inside(pts, k as usize))
+    })
 }
 
 /// Strict interiority in one ccw triangle for many points: each

@@ -145,8 +145,11 @@ pub fn lmt_skeleton(
         }
         round = next;
     }
+    let mut ts = std::time::Instant::now();
     drop((tris, queued, support));
+    super::stage("lmt drop", &mut ts);
     let certain = uncrossed(pts, &g.edges, &alive, grid);
+    super::stage("lmt crossing", &mut ts);
     Skeleton {
         alive,
         certain,

@@ -100,7 +100,9 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     // locality); their results are sets (candidates, empty triangles) or the
     // unique fixed point of the elimination (LMT), so they do not depend on
     // the numbering. The faces are solved in the input numbering, as before.
+    let mut ts = Instant::now();
     let tree = KdTree::new(pts);
+    stage("tree", &mut ts);
     let order = &tree.order;
     let mut rank = vec![0u32; n];
     for (k, &i) in order.iter().enumerate() {
@@ -113,15 +115,20 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     };
     let hull_t: Vec<usize> = hull.iter().map(|&i| rank[i] as usize).collect();
     drop(rank);
+    stage("hull", &mut ts);
     let spts = &tree.pts;
     let cand = candidate_edges_in_tree(&tree, &hull_t, w, opt.candidates)?;
     cert.candidate_edges = cand.len();
     let t1 = Instant::now();
+    ts = t1;
     let grid = RangeGrid::new(spts, 1.0);
+    stage("grid", &mut ts);
     let mut g = graph::CandidateGraph::new(n, cand);
+    stage("graph", &mut ts);
     let tris = empty_triangles::EmptyTriangles::build(&tree, &g, &grid);
     cert.empty_triangles = tris.len();
     let t2 = Instant::now();
+    stage("triangles", &mut ts);
 
     let mut fixed = vec![false; g.edges.len()];
     for i in 0..hull_t.len() {
@@ -138,6 +145,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     g.release_rows();
     let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
+    stage("lmt", &mut ts);
     // The skeleton in the tree numbering (sorted: g.edges is), for the
     // faces, and in the input numbering, for the result.
     let optional_t: Vec<Edge> = g
@@ -167,6 +175,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         pts: spts, order, ..
     } = tree;
     let t3 = Instant::now();
+    stage("skeleton lists", &mut ts);
 
     let sf = faces::skeleton_faces(&spts, &certain_t, &optional_t, &hull_t, &order)
         .map_err(MwtError::Invalid)?;
@@ -230,6 +239,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     }
     drop(sf);
     let t4 = Instant::now();
+    stage("faces", &mut ts);
     let expected = 3 * n - 3 - hull.len();
     // A set property, checked in the tree numbering (no two edges crossing
     // is independent of the numbering); messages name input indices. The
@@ -241,6 +251,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         .par_iter()
         .map(|e| Edge::new(order[e.a()], order[e.b()]))
         .collect();
+    stage("check", &mut ts);
     edges.par_sort_unstable();
     drop((tedges, grid, spts, order));
     let weight = total_weight(pts, &edges, w);
@@ -257,6 +268,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
             .to_f64()
             .min(weight)
     };
+    stage("renumber", &mut ts);
     cert.optimal = optimal;
     cert.weight = weight;
     cert.lower_bound = if optimal { weight } else { lb };
@@ -339,4 +351,13 @@ fn solve_face(
         })?;
         Ok(FaceResult::Holes(sol))
     }
+}
+
+/// Prints `name` and the seconds since `*t` to stderr when the environment
+/// variable `MWT_STAGES` is set (profiling aid), and restarts `*t`.
+pub(crate) fn stage(name: &str, t: &mut Instant) {
+    if std::env::var_os("MWT_STAGES").is_some() {
+        eprintln!("stage {name} {:.4}", t.elapsed().as_secs_f64());
+    }
+    *t = Instant::now();
 }

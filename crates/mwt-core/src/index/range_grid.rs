@@ -145,6 +145,22 @@ impl RangeGrid {
         false
     }
 
+    /// The cells under the box [lx,hx] x [ly,hy] as [columns ax, bx, rows
+    /// ay, by] (inclusive), widened as in [`RangeGrid::any_in_box`].
+    #[inline]
+    pub fn box_cells(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> [usize; 4] {
+        let (ax, bx, ay, by) = self.cell_span(lx, ly, hx, hy);
+        [ax, bx, ay, by]
+    }
+
+    /// The points of cells ax..=bx of row iy, in one slice (the cells of a
+    /// row are contiguous).
+    #[inline]
+    pub fn row_items(&self, iy: usize, ax: usize, bx: usize) -> &[u32] {
+        let r = iy * self.nx;
+        &self.items[self.start[r + ax] as usize..self.start[r + bx + 1] as usize]
+    }
+
     /// The number of points that [`RangeGrid::for_each_in_box`] would visit
     /// (O(rows): the cells of a row are contiguous).
     #[inline]

@@ -7,7 +7,7 @@
 use super::diamond::box_meets_triangle;
 use super::graph::CandidateGraph;
 use super::kd_tree::KdTree;
-use crate::geometry::points::Point;
+use crate::geometry::points::{Edge, Point};
 use crate::geometry::predicates::orient;
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
@@ -25,11 +25,24 @@ pub struct EmptyTriangles {
     items: Vec<u32>,
 }
 
+/// The empty triangles as found, before they are indexed by side
+/// ([`EmptyTriangles::scan`], then [`Scanned::index`]): the caller can free
+/// the candidate graph's rows in between (memory peak).
+pub struct Scanned {
+    slots: Vec<[u32; 3]>,
+    /// Candidate edges.
+    m: usize,
+}
+
 impl EmptyTriangles {
-    /// The triangles are listed in the order of their smallest-index edge
-    /// (the same order whatever the number of threads).
+    /// [`EmptyTriangles::scan`] and [`Scanned::index`] in one.
     pub fn build(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Self {
-        let mut ts = std::time::Instant::now();
+        Self::scan(tree, g, grid).index()
+    }
+
+    /// The empty triangles, listed in the order of their smallest-index
+    /// edge (the same order whatever the number of threads).
+    pub fn scan(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Scanned {
         let pts = &tree.pts[..];
         const CHUNK: usize = 1024;
         let m = g.edges.len();
@@ -95,13 +108,22 @@ impl EmptyTriangles {
             if slots.capacity() < slots.len() + add {
                 let done = (b1 * CHUNK).min(m);
                 let guess = (slots.len() + add) as f64 * m as f64 / done as f64 * 1.05;
-                slots.reserve((guess as usize).max(slots.len() + add) - slots.len());
+                let more = (guess as usize).max(slots.len() + add) - slots.len();
+                slots.reserve(more);
             }
             for part in parts {
                 slots.extend(part);
             }
         }
-        super::stage("triangle scan", &mut ts);
+        Scanned { slots, m }
+    }
+}
+
+impl Scanned {
+    /// The triangles indexed by side: the triangles on each side of each
+    /// edge, in the order of the list.
+    pub fn index(self) -> EmptyTriangles {
+        let Scanned { slots, m } = self;
         // Triangle lists per slot (counting sort).
         let mut start = vec![0u32; 2 * m + 1];
         for t in &slots {
@@ -126,7 +148,9 @@ impl EmptyTriangles {
             items,
         }
     }
+}
 
+impl EmptyTriangles {
     pub fn len(&self) -> usize {
         self.slots.len()
     }
@@ -144,20 +168,20 @@ impl EmptyTriangles {
         let s = 2 * e + side;
         &self.items[self.start[s] as usize..self.start[s + 1] as usize]
     }
-    /// The vertex of triangle `t` opposite its side `e`: the common end of
-    /// its two other sides.
+    /// The vertex of triangle `t` opposite its side `e`. The sides are
+    /// (v0 v1), (v1 v2), (v2 v0); if `e` is side k, the apex v(k+2) is the
+    /// first vertex of side k + 2, which its slot's bit names (0: the
+    /// edge's smaller end).
     #[inline]
     pub fn apex(&self, g: &CandidateGraph, t: usize, e: u32) -> u32 {
-        let sd = self.sides(t);
-        let k = sd.iter().position(|&s| s == e).expect("side of triangle");
-        let (u, v) = (
-            g.edges[sd[(k + 1) % 3] as usize],
-            g.edges[sd[(k + 2) % 3] as usize],
-        );
-        if u.0 == v.0 || u.0 == v.1 {
-            u.0
+        let sl = self.slots[t];
+        let k = sl.iter().position(|&s| s >> 1 == e).expect("side of triangle");
+        let s = sl[(k + 2) % 3];
+        let Edge(a, b) = g.edges[(s >> 1) as usize];
+        if s & 1 == 0 {
+            a
         } else {
-            u.1
+            b
         }
     }
 }

@@ -54,9 +54,9 @@ pub fn lmt_skeleton(
     // Cached supporting pair (left triangle, right triangle) per edge, as
     // left << 32 | right; each edge's entry is written by its own check only.
     let support: Vec<AtomicU64> = (0..m).map(|_| AtomicU64::new(u64::MAX)).collect();
-    let tri_alive = |alive: &[bool], t: u32| -> bool {
-        tris.sides(t as usize).iter().all(|&s| alive[s as usize])
-    };
+    // Triangles with a dead side (set between rounds, when the side dies).
+    let tri_dead: Vec<AtomicBool> = (0..tris.len()).map(|_| AtomicBool::new(false)).collect();
+    let tri_alive = |t: u32| !tri_dead[t as usize].load(AtomicOrdering::Relaxed);
     // Does the support `sp` (left << 32 | right) use triangle `t`?
     let uses = |sp: u64, t: u32| sp == u64::MAX || (sp >> 32) as u32 == t || sp as u32 == t;
     let mut checks = 0usize;
@@ -68,6 +68,7 @@ pub fn lmt_skeleton(
     // fixed point as the one-at-a-time worklist, whatever the thread count.
     let mut round: Vec<u32> = (0..m as u32).filter(|&e| !fixed[e as usize]).collect();
     while !round.is_empty() {
+        let mut tr = std::time::Instant::now();
         // The alive set changes only after the whole round.
         // Per edge of the round: 0 = cached support still alive, 1 = new
         // support found, 2 = none (eliminated).
@@ -79,10 +80,10 @@ pub fn lmt_skeleton(
                 queued[e].store(false, AtomicOrdering::Relaxed);
                 let sp = support[e].load(AtomicOrdering::Relaxed);
                 let (t1, t2) = ((sp >> 32) as u32, sp as u32);
-                if sp != u64::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
+                if sp != u64::MAX && tri_alive(t1) && tri_alive(t2) {
                     return 0;
                 }
-                match find_support(pts, g, &tris, &alive, e, left) {
+                match find_support(pts, g, &tris, &tri_alive, e, left) {
                     Some((t1, t2)) => {
                         let v = u64::from(t1) << 32 | u64::from(t2);
                         support[e].store(v, AtomicOrdering::Relaxed);
@@ -92,6 +93,7 @@ pub fn lmt_skeleton(
                 }
             })
             .collect();
+        super::stage("round checks", &mut tr);
         let done = outcome.par_iter().filter(|&&o| o != 0).count();
         let dead: Vec<u32> = round
             .par_iter()
@@ -103,37 +105,40 @@ pub fn lmt_skeleton(
         for &e in &dead {
             alive[e as usize] = false;
         }
-        // The other sides of the dead edges' triangles whose cached support
-        // uses that triangle, each queued once: every alive edge has a
-        // support after the first round, and it stays valid until one of
-        // its two triangles dies, i.e. until a side of one of them dies.
+        // The triangles of the dead edges die; the other sides of each
+        // triangle dying now (not before: those were handled when it died)
+        // whose cached support uses it are queued, each once (the flags
+        // are a set): every alive edge has a support after the first
+        // round, and it stays valid until one of its two triangles dies.
         let alive = &alive;
-        let mut next: Vec<u32> = dead
-            .par_iter()
-            .with_min_len(256)
-            .fold(Vec::new, |mut acc, &e| {
-                for side in 0..2 {
-                    for &t in tris.on_side(e as usize, side) {
-                        for s in tris.sides(t as usize) {
-                            let su = s as usize;
-                            if alive[su]
-                                && !fixed[su]
-                                && uses(support[su].load(AtomicOrdering::Relaxed), t)
-                                && !queued[su].load(AtomicOrdering::Relaxed)
-                                && !queued[su].swap(true, AtomicOrdering::Relaxed)
-                            {
-                                acc.push(s);
-                            }
+        dead.par_iter().with_min_len(256).for_each(|&e| {
+            for side in 0..2 {
+                for &t in tris.on_side(e as usize, side) {
+                    let flag = &tri_dead[t as usize];
+                    if flag.load(AtomicOrdering::Relaxed) || flag.swap(true, AtomicOrdering::Relaxed)
+                    {
+                        continue;
+                    }
+                    for s in tris.sides(t as usize) {
+                        let su = s as usize;
+                        if alive[su]
+                            && !fixed[su]
+                            && uses(support[su].load(AtomicOrdering::Relaxed), t)
+                            && !queued[su].load(AtomicOrdering::Relaxed)
+                        {
+                            queued[su].store(true, AtomicOrdering::Relaxed);
                         }
                     }
                 }
-                acc
-            })
-            .reduce(Vec::new, |mut a, b| {
-                a.extend(b);
-                a
-            });
-        next.par_sort_unstable();
+            }
+        });
+        // The next round in edge order, from the flags.
+        let next: Vec<u32> = (0..m as u32)
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|&e| queued[e as usize].load(AtomicOrdering::Relaxed))
+            .collect();
+        super::stage("round rest", &mut tr);
         if std::env::var_os("MWT_STAGES").is_some() {
             eprintln!(
                 "round {} done {} dead {} next {}",
@@ -146,7 +151,7 @@ pub fn lmt_skeleton(
         round = next;
     }
     let mut ts = std::time::Instant::now();
-    drop((tris, queued, support));
+    drop((tris, queued, support, tri_dead));
     super::stage("lmt drop", &mut ts);
     let certain = uncrossed(pts, &g.edges, &alive, grid);
     super::stage("lmt crossing", &mut ts);
@@ -163,28 +168,25 @@ fn find_support(
     pts: &[Point],
     g: &CandidateGraph,
     tris: &EmptyTriangles,
-    alive: &[bool],
+    tri_alive: &impl Fn(u32) -> bool,
     e: usize,
     left: &mut Vec<(u32, Point)>,
 ) -> Option<(u32, u32)> {
     let Edge(a, b) = g.edges[e];
     let (pa, pb) = (pts[a as usize], pts[b as usize]);
     let d_ab = pa.dist2(pb);
-    let ok = |t: u32| tris.sides(t as usize).iter().all(|&s| alive[s as usize]);
     // Alive left triangles with their apexes.
     left.clear();
-    left.extend(
-        tris.on_side(e, 0)
-            .iter()
-            .copied()
-            .filter(|&t| ok(t))
-            .map(|t| (t, pts[tris.apex(g, t as usize, e as u32) as usize])),
-    );
+    for &t in tris.on_side(e, 0) {
+        if tri_alive(t) {
+            left.push((t, pts[tris.apex(g, t as usize, e as u32) as usize]));
+        }
+    }
     if left.is_empty() {
         return None;
     }
     for &t2 in tris.on_side(e, 1) {
-        if !ok(t2) {
+        if !tri_alive(t2) {
             continue;
         }
         let s = pts[tris.apex(g, t2 as usize, e as u32) as usize];

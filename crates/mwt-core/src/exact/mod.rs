@@ -125,11 +125,8 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     stage("grid", &mut ts);
     let mut g = graph::CandidateGraph::new(n, cand);
     stage("graph", &mut ts);
-    let tris = empty_triangles::EmptyTriangles::build(&tree, &g, &grid);
-    cert.empty_triangles = tris.len();
-    let t2 = Instant::now();
-    stage("triangles", &mut ts);
-
+    let scanned = empty_triangles::EmptyTriangles::scan(&tree, &g, &grid);
+    stage("triangle scan", &mut ts);
     let mut fixed = vec![false; g.edges.len()];
     for i in 0..hull_t.len() {
         let (a, b) = (hull_t[i], hull_t[(i + 1) % hull_t.len()]);
@@ -141,8 +138,14 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
         })?;
         fixed[id as usize] = true;
     }
-    // The skeleton needs the edge list only (memory peak).
+    // The rest needs the edge list only (memory peak): the rows go before
+    // the triangles are indexed.
     g.release_rows();
+    let tris = scanned.index();
+    cert.empty_triangles = tris.len();
+    let t2 = Instant::now();
+    stage("triangle index", &mut ts);
+
     let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
     stage("lmt", &mut ts);

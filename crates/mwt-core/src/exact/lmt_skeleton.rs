@@ -153,7 +153,9 @@ pub fn lmt_skeleton(
     let mut ts = std::time::Instant::now();
     drop((tris, queued, support, tri_dead));
     super::stage("lmt drop", &mut ts);
-    let certain = uncrossed(pts, &g.edges, &alive, grid);
+    // Candidate edges pass through no input point, so two of them that
+    // share an end cannot overlap: such pairs need no test.
+    let certain = uncrossed_in(pts, &g.edges, &alive, grid, None, true);
     super::stage("lmt crossing", &mut ts);
     Skeleton {
         alive,
@@ -280,21 +282,27 @@ impl Levels {
 /// than [`GRADED_FROM`] cells per segment on average (long segments, as
 /// between clusters); otherwise (uniform points) one level is faster.
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
-    uncrossed_in(pts, edges, alive, grid, None)
+    uncrossed_in(pts, edges, alive, grid, None, false)
 }
 
 /// Mean base-grid cells per segment above which [`uncrossed`] grades.
 const GRADED_FROM: u64 = 16;
 
 /// [`uncrossed`], with the choice of levels forced by `graded` if given.
+/// With `through_free` (the caller's promise: no edge passes through an
+/// input point, as for candidate edges), two edges that share an end are
+/// not tested: they could only meet by overlapping along a line, and then
+/// the longer one would pass through the far end of the shorter.
 fn uncrossed_in(
     pts: &[Point],
     edges: &[Edge],
     alive: &[bool],
     grid: &RangeGrid,
     graded: Option<bool>,
+    through_free: bool,
 ) -> Vec<bool> {
     let m = edges.len();
+    let mut tu = std::time::Instant::now();
     // Alive edges, compacted: index k <-> edge ids[k].
     let ids: Vec<u32> = (0..m as u32)
         .into_par_iter()
@@ -330,7 +338,13 @@ fn uncrossed_in(
     for sg in &segs {
         used[sg.level as usize] = true;
     }
+    super::stage("x segs", &mut tu);
+    assert!(
+        segs.len() <= SEGMENT as usize,
+        "crossing test: more than 2^30 segments"
+    );
     let (start, items) = cell_lists(&levels, &segs);
+    super::stage("x lists", &mut tu);
     // Each cell list is increasing in k. Pairs in parallel over k; a
     // crossing marks both (the marks are a set: deterministic).
     let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
@@ -349,16 +363,23 @@ fn uncrossed_in(
                         let c = levels.first[l] + iy as usize * levels.nx[l] + ix as usize;
                         let cell = &items[start[c] as usize..start[c + 1] as usize];
                         let from = if shift == 0 {
-                            cell.partition_point(|&j| j as usize <= k)
+                            cell.partition_point(|&j| (j & SEGMENT) as usize <= k)
                         } else {
                             0
                         };
-                        for &j in &cell[from..] {
-                            let sj = &segs[j as usize];
-                            let s = sj.rect;
-                            if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
+                        // The pair is tested in the lowest cell common to
+                        // both rectangles: (max of the first columns, max
+                        // of the first rows), i.e. this cell is the first
+                        // column of one of them and the first row of one.
+                        let (col_k, row_k) = (ix == r[0], iy == r[2]);
+                        for &item in &cell[from..] {
+                            if !((col_k || item & FIRST_COLUMN != 0)
+                                && (row_k || item & FIRST_ROW != 0))
+                            {
                                 continue; // tested in another cell
                             }
+                            let j = item & SEGMENT;
+                            let sj = &segs[j as usize];
                             let (u, v) = (sj.p, sj.q);
                             if hx < u.x.min(v.x)
                                 || u.x.max(v.x) < lx
@@ -366,6 +387,13 @@ fn uncrossed_in(
                                 || u.y.max(v.y) < ly
                             {
                                 continue; // disjoint boxes: disjoint segments
+                            }
+                            let shared = sk.ends[0] == sj.ends[0]
+                                || sk.ends[0] == sj.ends[1]
+                                || sk.ends[1] == sj.ends[0]
+                                || sk.ends[1] == sj.ends[1];
+                            if through_free && shared {
+                                continue;
                             }
                             if segments_conflict(
                                 (sk.ends[0] as usize, p),
@@ -381,6 +409,7 @@ fn uncrossed_in(
                 }
             }
         });
+    super::stage("x pairs", &mut tu);
     drop(segs);
     let mut certain = vec![false; m];
     for (k, &e) in ids.iter().enumerate() {
@@ -389,27 +418,39 @@ fn uncrossed_in(
     certain
 }
 
+/// Flag of a cell-list item: the cell is in the first column of the
+/// segment's cell rectangle (at its level).
+const FIRST_COLUMN: u32 = 1 << 31;
+/// Flag of a cell-list item: the cell is in the first row of its rectangle.
+const FIRST_ROW: u32 = 1 << 30;
+/// The segment index of a cell-list item.
+const SEGMENT: u32 = FIRST_ROW - 1;
+
 /// The segments of each cell of every level (compressed rows `start`,
-/// `items`), each list increasing. Built in parallel over bands of cells:
+/// `items`: segment index | [`FIRST_COLUMN`] | [`FIRST_ROW`]), each list
+/// increasing in the segment index. Built in parallel over bands of cells:
 /// each band counts and fills only its own cells, scanning all segments in
 /// order (a segment's cells in one row of its level are consecutive).
 fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
     let nc = levels.cells();
     let bands = rayon::current_num_threads().clamp(1, nc.max(1));
     let band = nc.div_ceil(bands).max(1);
-    // Calls f(first, last) for the runs of cells (global indices, inclusive)
-    // of segment `sg` within [lo, hi).
-    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize)| {
+    // Calls f(first, last, flags) for the runs of cells (global indices,
+    // half open) of segment `sg` within [lo, hi); `flags` are the item's
+    // flag bits in the run's first cell (the others have no FIRST_COLUMN).
+    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize, u32)| {
         let l = sg.level as usize;
         let r = sg.rect;
         for iy in r[2] as usize..=r[3] as usize {
             let row = levels.first[l] + iy * levels.nx[l];
-            let (a, b) = (
-                (row + r[0] as usize).max(lo),
-                (row + r[1] as usize + 1).min(hi),
-            );
+            let first = row + r[0] as usize;
+            let (a, b) = (first.max(lo), (row + r[1] as usize + 1).min(hi));
             if a < b {
-                f(a, b);
+                let mut flags = if iy == r[2] as usize { FIRST_ROW } else { 0 };
+                if a == first {
+                    flags |= FIRST_COLUMN;
+                }
+                f(a, b, flags);
             }
         }
     };
@@ -421,7 +462,7 @@ fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
             let lo = b * band;
             let hi = lo + cnt.len();
             for sg in segs {
-                runs(sg, lo, hi, &mut |a, z| {
+                runs(sg, lo, hi, &mut |a, z, _| {
                     for c in &mut cnt[a - lo..z - lo] {
                         *c += 1;
                     }
@@ -449,9 +490,12 @@ fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
             let base = start[lo];
             let mut fill: Vec<u32> = start[lo..hi].iter().map(|&s| s - base).collect();
             for (k, sg) in segs.iter().enumerate() {
-                runs(sg, lo, hi, &mut |a, z| {
-                    for f in &mut fill[a - lo..z - lo] {
-                        part[*f as usize] = k as u32;
+                runs(sg, lo, hi, &mut |a, z, flags| {
+                    let (first, rest) = fill[a - lo..z - lo].split_first_mut().expect("a < z");
+                    part[*first as usize] = k as u32 | flags;
+                    *first += 1;
+                    for f in rest {
+                        part[*f as usize] = k as u32 | (flags & FIRST_ROW);
                         *f += 1;
                     }
                 });
@@ -477,14 +521,16 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
 mod tests {
     use super::*;
     use crate::geometry::points::PointSet;
-    use crate::geometry::predicates::edges_conflict;
+    use crate::geometry::predicates::{edges_conflict, point_in_segment_interior};
     use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
     /// The segment grid finds exactly the alive edges that no other alive
     /// edge crosses or touches (against all pairs), for 1 to 3 threads (the
-    /// cell lists are built in bands of grid rows, one per thread).
+    /// cell lists are built in bands of grid rows, one per thread). Also
+    /// without the tests of edges that share an end (`through_free`) where
+    /// no edge passes through a point.
     #[test]
     fn uncrossed_equals_all_pairs_for_any_thread_count() {
         // Two tight clusters far apart: long edges between them (levels).
@@ -509,6 +555,12 @@ mod tests {
                 .filter(|_| rng.random::<f64>() < 0.15)
                 .collect();
             let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
+            let through_free = edges.iter().all(|e| {
+                (0..pts.len()).all(|k| {
+                    !point_in_segment_interior(pts[e.a()], pts[e.b()], pts[k])
+                })
+            });
+            assert_eq!(through_free, seed != 2, "only the lattice has collinear points");
             let meets = |e: Edge, f: Edge| edges_conflict(pts, e, f);
             let expected: Vec<bool> = (0..edges.len())
                 .map(|i| {
@@ -527,10 +579,36 @@ mod tests {
                     .build()
                     .unwrap();
                 for graded in [None, Some(false), Some(true)] {
-                    let got = pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded));
+                    let got =
+                        pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded, false));
                     assert_eq!(got, expected, "{threads} threads, graded {graded:?}");
+                    let fast =
+                        pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded, true));
+                    if through_free {
+                        assert_eq!(fast, expected, "{threads} threads, graded {graded:?}");
+                    }
                 }
             }
         }
+    }
+
+    /// `through_free` is a promise: two edges that share an end and overlap
+    /// (one through the other's far end) are found without it, missed with
+    /// it (so the candidate property it relies on matters).
+    #[test]
+    fn overlapping_edges_with_a_shared_end_need_the_full_test() {
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(2.0, 0.0),
+            Point::new(1.0, 1.0),
+        ];
+        let edges = [Edge(0, 1), Edge(0, 2), Edge(1, 3)];
+        let alive = [true; 3];
+        let grid = RangeGrid::new(&pts, 1.0);
+        let full = uncrossed_in(&pts, &edges, &alive, &grid, None, false);
+        assert_eq!(full, [false, false, false]);
+        let fast = uncrossed_in(&pts, &edges, &alive, &grid, None, true);
+        assert_eq!(fast, [true, false, false], "edge 0 meets only edge 1, at their shared end");
     }
 }

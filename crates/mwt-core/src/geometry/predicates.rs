@@ -107,6 +107,10 @@ pub fn segment_relation(
     }
     let o1 = orient(pa, pb, pc);
     let o2 = orient(pa, pb, pd);
+    if o1 == o2 && o1 != Ordering::Equal {
+        // c and d strictly on one side of the line ab (the common case).
+        return SegmentRelation::Disjoint;
+    }
     let o3 = orient(pc, pd, pa);
     let o4 = orient(pc, pd, pb);
     if o1 != Ordering::Equal

@@ -47,6 +47,7 @@ impl EmptyTriangles {
         const CHUNK: usize = 1024;
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
+        let cells = point_cells(grid, pts);
         let chunk = |c: usize, out: &mut Vec<[u32; 3]>| {
             for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
                 let e = g.edges[e_ab];
@@ -59,23 +60,20 @@ impl EmptyTriangles {
                 let mut ib = rb.partition_point(|&(c, _)| c as usize <= b);
                 while ia < ra.len() && ib < rb.len() {
                     let ((ca, e_ac), (cb, e_bc)) = (ra[ia], rb[ib]);
+                    // Advance past the smaller (both when equal) without a
+                    // branch on the comparison (it is data-dependent).
+                    ia += usize::from(ca <= cb);
+                    ib += usize::from(cb <= ca);
                     if ca != cb {
-                        if ca < cb {
-                            ia += 1;
-                        } else {
-                            ib += 1;
-                        }
                         continue;
                     }
-                    ia += 1;
-                    ib += 1;
                     let c = ca as usize;
                     let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
                         Ordering::Equal => continue,
                         Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
                         Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
                     };
-                    if is_empty(tree, grid, tri) {
+                    if is_empty(tree, grid, &cells, tri) {
                         // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
                         out.push([
                             slot(sd[0], tri[0]),
@@ -186,20 +184,39 @@ impl EmptyTriangles {
     }
 }
 
+/// The grid cell (column, row) of every point, as the grid files it.
+fn point_cells(grid: &RangeGrid, pts: &[Point]) -> Vec<[u32; 2]> {
+    pts.par_iter()
+        .with_min_len(4096)
+        .map(|&p| [grid.ix(p.x) as u32, grid.iy(p.y) as u32])
+        .collect()
+}
+
+/// The cells [ax, bx, ay, by] (inclusive) that can hold a point of the
+/// triangle `tri`: the columns and rows from the smallest to the largest of
+/// its corners' (`cells`, [`point_cells`]). A point inside lies between
+/// the corners' smallest and largest x (and y), and the grid's column
+/// (row) of a coordinate never decreases as it grows (a subtraction, a
+/// division by a positive constant and a truncation, each monotone in
+/// floating point), so its cell is among these; no margin is needed.
+#[inline]
+fn triangle_cells(cells: &[[u32; 2]], tri: [usize; 3]) -> [usize; 4] {
+    let [p, q, r] = tri.map(|v| cells[v]);
+    [
+        p[0].min(q[0]).min(r[0]) as usize,
+        p[0].max(q[0]).max(r[0]) as usize,
+        p[1].min(q[1]).min(r[1]) as usize,
+        p[1].max(q[1]).max(r[1]) as usize,
+    ]
+}
+
 /// Does the ccw triangle `tri` contain no input point in its interior? Its
 /// sides are candidate edges, which pass through no point, and its vertices
 /// are excluded, so only strict interiority matters. Exact. The points are
 /// those of the grid cells under its box, or, where those cells hold many
 /// points (clusters), of the tree nodes that meet the triangle.
-fn is_empty(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
-    let pts = &tree.pts;
-    let [a, b, c] = tri.map(|i| pts[i]);
-    let span = grid.box_cells(
-        a.x.min(b.x).min(c.x),
-        a.y.min(b.y).min(c.y),
-        a.x.max(b.x).max(c.x),
-        a.y.max(b.y).max(c.y),
-    );
+fn is_empty(tree: &KdTree, grid: &RangeGrid, cells: &[[u32; 2]], tri: [usize; 3]) -> bool {
+    let span = triangle_cells(cells, tri);
     let [ax, bx, ay, by] = span;
     let count: usize = (ay..=by).map(|iy| grid.row_items(iy, ax, bx).len()).sum();
     if count > TREE_FROM {
@@ -226,15 +243,8 @@ fn strictly_inside(pts: &[Point], tri: [usize; 3], k: usize) -> bool {
 /// floating-point filter in front of the exact orientation tests
 /// ([`InsideTest`]).
 #[cfg(test)]
-fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
-    let [a, b, c] = tri.map(|i| tree.pts[i]);
-    let span = grid.box_cells(
-        a.x.min(b.x).min(c.x),
-        a.y.min(b.y).min(c.y),
-        a.x.max(b.x).max(c.x),
-        a.y.max(b.y).max(c.y),
-    );
-    is_empty_in_cells(tree, grid, tri, span)
+fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, cells: &[[u32; 2]], tri: [usize; 3]) -> bool {
+    is_empty_in_cells(tree, grid, tri, triangle_cells(cells, tri))
 }
 
 /// [`is_empty_in_grid`] over the cells `span` = [ax, bx, ay, by] (inclusive)
@@ -360,6 +370,7 @@ mod tests {
         }
         let tree = KdTree::new(&xy);
         let grid = RangeGrid::new(&tree.pts, 1.0);
+        let cells = point_cells(&grid, &tree.pts);
         let n = xy.len();
         let (mut crowded, mut empty) = (0, 0);
         for _ in 0..20_000 {
@@ -383,7 +394,7 @@ mod tests {
                 Ordering::Greater => [i, j, k],
                 Ordering::Less => [i, k, j],
             };
-            let g = is_empty_in_grid(&tree, &grid, tri);
+            let g = is_empty_in_grid(&tree, &grid, &cells, tri);
             assert_eq!(g, is_empty_in_tree(&tree, tri), "triangle {tri:?}");
             let [a, b, c] = tri.map(|v| tree.pts[v]);
             crowded += usize::from(

@@ -145,14 +145,6 @@ impl RangeGrid {
         false
     }
 
-    /// The cells under the box [lx,hx] x [ly,hy] as [columns ax, bx, rows
-    /// ay, by] (inclusive), widened as in [`RangeGrid::any_in_box`].
-    #[inline]
-    pub fn box_cells(&self, lx: f64, ly: f64, hx: f64, hy: f64) -> [usize; 4] {
-        let (ax, bx, ay, by) = self.cell_span(lx, ly, hx, hy);
-        [ax, bx, ay, by]
-    }
-
     /// The points of cells ax..=bx of row iy, in one slice (the cells of a
     /// row are contiguous).
     #[inline]

@@ -57,8 +57,11 @@ pub fn lmt_skeleton(
     // Triangles with a dead side (set between rounds, when the side dies).
     let tri_dead: Vec<AtomicBool> = (0..tris.len()).map(|_| AtomicBool::new(false)).collect();
     let tri_alive = |t: u32| !tri_dead[t as usize].load(AtomicOrdering::Relaxed);
-    // Does the support `sp` (left << 32 | right) use triangle `t`?
-    let uses = |sp: u64, t: u32| sp == u64::MAX || (sp >> 32) as u32 == t || sp as u32 == t;
+    // Does the support `sp` (left << 32 | right) use triangle `t`? No
+    // support (u64::MAX: fixed edges, and edges not checked yet) uses none:
+    // no triangle id is u32::MAX.
+    assert!(tris.len() < u32::MAX as usize, "too many empty triangles");
+    let uses = |sp: u64, t: u32| (sp >> 32) as u32 == t || sp as u32 == t;
     let mut checks = 0usize;
     // Rounds: every queued edge is checked against the alive set at the
     // start of the round (in parallel), then the unsupported ones are
@@ -104,40 +107,66 @@ pub fn lmt_skeleton(
         checks += done;
         for &e in &dead {
             alive[e as usize] = false;
+            // A dead edge has no support (so no triangle's death queues it).
+            support[e as usize].store(u64::MAX, AtomicOrdering::Relaxed);
         }
+        super::stage("round r-dead", &mut tr);
         // The triangles of the dead edges die; the other sides of each
         // triangle dying now (not before: those were handled when it died)
         // whose cached support uses it are queued, each once (the flags
         // are a set): every alive edge has a support after the first
         // round, and it stays valid until one of its two triangles dies.
-        let alive = &alive;
-        dead.par_iter().with_min_len(256).for_each(|&e| {
+        // Supports name alive edges only: the fixed edges have none, the
+        // dead ones lost theirs.
+        let notify = |e: u32, push: &mut dyn FnMut(u32)| {
             for side in 0..2 {
                 for &t in tris.on_side(e as usize, side) {
+                    // (Two threads may both handle a triangle whose two
+                    // sides die together: they raise the same flags.)
                     let flag = &tri_dead[t as usize];
-                    if flag.load(AtomicOrdering::Relaxed) || flag.swap(true, AtomicOrdering::Relaxed)
-                    {
+                    if flag.load(AtomicOrdering::Relaxed) {
                         continue;
                     }
+                    flag.store(true, AtomicOrdering::Relaxed);
                     for s in tris.sides(t as usize) {
-                        let su = s as usize;
-                        if alive[su]
-                            && !fixed[su]
-                            && uses(support[su].load(AtomicOrdering::Relaxed), t)
-                            && !queued[su].load(AtomicOrdering::Relaxed)
+                        let q = &queued[s as usize];
+                        if uses(support[s as usize].load(AtomicOrdering::Relaxed), t)
+                            && !q.load(AtomicOrdering::Relaxed)
+                            && !q.swap(true, AtomicOrdering::Relaxed)
                         {
-                            queued[su].store(true, AtomicOrdering::Relaxed);
+                            push(s);
                         }
                     }
                 }
             }
-        });
-        // The next round in edge order, from the flags.
-        let next: Vec<u32> = (0..m as u32)
-            .into_par_iter()
-            .with_min_len(4096)
-            .filter(|&e| queued[e as usize].load(AtomicOrdering::Relaxed))
-            .collect();
+        };
+        // The next round in edge order: from the flags when many edges
+        // died (a scan of all flags is cheaper than a sort), else collected
+        // and sorted.
+        let next: Vec<u32> = if dead.len() * 16 > m / 8 {
+            dead.par_iter()
+                .with_min_len(256)
+                .for_each(|&e| notify(e, &mut |_| {}));
+            (0..m as u32)
+                .into_par_iter()
+                .with_min_len(4096)
+                .filter(|&e| queued[e as usize].load(AtomicOrdering::Relaxed))
+                .collect()
+        } else {
+            let mut next: Vec<u32> = dead
+                .par_iter()
+                .with_min_len(256)
+                .fold(Vec::new, |mut acc, &e| {
+                    notify(e, &mut |s| acc.push(s));
+                    acc
+                })
+                .reduce(Vec::new, |mut a, b| {
+                    a.extend(b);
+                    a
+                });
+            next.par_sort_unstable();
+            next
+        };
         super::stage("round rest", &mut tr);
         if std::env::var_os("MWT_STAGES").is_some() {
             eprintln!(

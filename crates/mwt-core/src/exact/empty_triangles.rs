@@ -173,7 +173,10 @@ impl EmptyTriangles {
     #[inline]
     pub fn apex(&self, g: &CandidateGraph, t: usize, e: u32) -> u32 {
         let sl = self.slots[t];
-        let k = sl.iter().position(|&s| s >> 1 == e).expect("side of triangle");
+        let k = sl
+            .iter()
+            .position(|&s| s >> 1 == e)
+            .expect("side of triangle");
         let s = sl[(k + 2) % 3];
         let Edge(a, b) = g.edges[(s >> 1) as usize];
         if s & 1 == 0 {

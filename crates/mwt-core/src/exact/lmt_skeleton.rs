@@ -585,11 +585,13 @@ mod tests {
                 .collect();
             let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
             let through_free = edges.iter().all(|e| {
-                (0..pts.len()).all(|k| {
-                    !point_in_segment_interior(pts[e.a()], pts[e.b()], pts[k])
-                })
+                (0..pts.len()).all(|k| !point_in_segment_interior(pts[e.a()], pts[e.b()], pts[k]))
             });
-            assert_eq!(through_free, seed != 2, "only the lattice has collinear points");
+            assert_eq!(
+                through_free,
+                seed != 2,
+                "only the lattice has collinear points"
+            );
             let meets = |e: Edge, f: Edge| edges_conflict(pts, e, f);
             let expected: Vec<bool> = (0..edges.len())
                 .map(|i| {
@@ -638,6 +640,10 @@ mod tests {
         let full = uncrossed_in(&pts, &edges, &alive, &grid, None, false);
         assert_eq!(full, [false, false, false]);
         let fast = uncrossed_in(&pts, &edges, &alive, &grid, None, true);
-        assert_eq!(fast, [true, false, false], "edge 0 meets only edge 1, at their shared end");
+        assert_eq!(
+            fast,
+            [true, false, false],
+            "edge 0 meets only edge 1, at their shared end"
+        );
     }
 }

@@ -146,9 +146,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     let t2 = Instant::now();
     stage("triangle index", &mut ts);
 
-    let kcell: f64 = std::env::var("MWT_KCELL").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let cgrid = RangeGrid::new(spts, kcell);
-    let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &cgrid);
+    let sk = lmt_skeleton::lmt_skeleton(spts, &g, tris, &fixed, &grid);
     cert.lmt_checks = sk.checks;
     stage("lmt", &mut ts);
     // The skeleton in the tree numbering (sorted: g.edges is), for the
@@ -249,7 +247,7 @@ fn solve_on_pool(ps: &PointSet, w: Weight, opt: &ExactOptions) -> MwtResult<Exac
     // A set property, checked in the tree numbering (no two edges crossing
     // is independent of the numbering); messages name input indices. The
     // result is these edges renumbered, so the check is a check of it.
-    let grid = RangeGrid::new(&spts, std::env::var("MWT_KCELL").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0));
+    let grid = RangeGrid::new(&spts, 1.0);
     certificate::check_triangulation(&spts, &tedges, expected, &grid)
         .map_err(|k| certificate_error(k, &tedges, &order, expected))?;
     let mut edges: Vec<Edge> = tedges

@@ -89,41 +89,44 @@ class ParamSpec:
             text = f"{self.type.__name__} in {left}{lo}, {hi}{right}"
         return text + (" or null" if self.optional else "")
 
+    def _bad(self, value: Any, where: str) -> ValueError:
+        # built only for a bad value: allowed() formats the range (a run checks every value)
+        return ValueError(f"{where}{self.name} = {value!r}: allowed {self.allowed()}")
+
     def check(self, value: Any, where: str = "") -> Any:
         """``value`` in the declared type (an int for a float parameter becomes
         a float, a numpy scalar a Python one), or ValueError
         ``"<where><name> = <value>: allowed <values>"``."""
         if value is None and self.optional:
             return None
-        bad = ValueError(f"{where}{self.name} = {value!r}: allowed {self.allowed()}")
         if self.type is bool:
             if isinstance(value, bool | np.bool_):
                 return bool(value)
             if isinstance(value, int | np.integer) and value in (0, 1):  # the paper's elit = 0/1
                 return bool(value)
-            raise bad
+            raise self._bad(value, where)
         if self.type is str:
             if not isinstance(value, str) or (
                 self.choices is not None and value not in self.choices
             ):
-                raise bad
+                raise self._bad(value, where)
             return value
         if isinstance(value, bool | np.bool_):
-            raise bad
+            raise self._bad(value, where)
         if self.type is int:
             if not isinstance(value, int | np.integer):
-                raise bad
+                raise self._bad(value, where)
             v: Any = int(value)
         else:
             if not isinstance(value, int | float | np.integer | np.floating):
-                raise bad
+                raise self._bad(value, where)
             v = float(value)
         if not math.isfinite(v) or (self.choices is not None and v not in self.choices):
-            raise bad
+            raise self._bad(value, where)
         if self.low is not None and (v < self.low or (self.low_open and v == self.low)):
-            raise bad
+            raise self._bad(value, where)
         if self.high is not None and (v > self.high or (self.high_open and v == self.high)):
-            raise bad
+            raise self._bad(value, where)
         return v
 
 

@@ -32,6 +32,7 @@ from mwt.store.files import RunStore
 from mwt.tuning.samplers import reports_each_run
 from mwt.tuning.setup import TuneSetup
 from mwt.tuning.space import TuneConfigError
+from mwt.tuning.storage import one_transaction, set_user_attrs
 
 #: The part name of the tuning runs' records (their key does not depend on it).
 PART = "tune"
@@ -106,6 +107,8 @@ class Race:
         self.solver_cpu_seconds = 0.0
         self.executed = 0
         self.reused = 0
+        #: the trials' ``worker`` attribute
+        self.worker = worker_name()
 
     def result(self, run: Run) -> tuple[dict[str, Any], bool]:
         """The run's record, and whether it was executed now (else read back).
@@ -138,7 +141,8 @@ class Race:
             optuna.TrialPruned: the pruner stopped it (its runs stay stored).
             TrialError: the setting is not valid for the solver, or a run failed.
         """
-        params = self.setup.space.suggest(trial)
+        with one_transaction(trial, {"worker": self.worker}):
+            params = self.setup.space.suggest(trial)
         try:
             runs = self.setup.runs(params)
         except PlanError as e:
@@ -174,10 +178,13 @@ class Race:
             self.executed += executed
             self.reused += len(gaps) - executed
             if gaps:
-                trial.set_user_attr("runs", len(gaps))
-                trial.set_user_attr("runs_executed", executed)
-                trial.set_user_attr("solver_seconds", seconds)
-                trial.set_user_attr("mean_gap_pct", statistics.fmean(gaps))
+                attrs = {
+                    "runs": len(gaps),
+                    "runs_executed": executed,
+                    "solver_seconds": seconds,
+                    "mean_gap_pct": statistics.fmean(gaps),
+                }
+                set_user_attrs(trial, attrs)
         return statistics.fmean(gaps)
 
 

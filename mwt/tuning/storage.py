@@ -253,6 +253,141 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
         thread.join()
 
 
+# -- fewer storage round trips on an RDB storage -------------------------------------
+#
+# Optuna's RDBStorage (SQLAlchemy) spends about 1 ms of CPU per call, most of it
+# in the ORM's session around a few SQL statements; a tuning trial of short runs
+# makes dozens. The helpers below do the same writes and reads in one session
+# (or one aggregate query) through RDBStorage's own per-row methods, and fall
+# back to Optuna's public calls on any other storage (the journal's calls are
+# in memory) or when an Optuna version lacks those methods.
+
+
+def rdb_backend(storage: Any) -> RDBStorage | None:
+    """The RDBStorage under ``storage`` (Optuna wraps it in a ``_CachedStorage``), if any."""
+    backend = getattr(storage, "_backend", storage)
+    return backend if isinstance(backend, RDBStorage) else None
+
+
+def trial_states(study: optuna.Study) -> dict[TrialState, int]:
+    """How many trials of ``study`` are in each state.
+
+    On an RDB storage one ``GROUP BY`` query (Optuna's ``get_trials`` reads
+    every unfinished trial with its parameters and attributes: 6 queries).
+    """
+    backend = rdb_backend(study._storage)
+    if backend is not None and hasattr(backend, "engine"):
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        query = (
+            sqlalchemy.select(models.TrialModel.state, sqlalchemy.func.count())
+            .where(models.TrialModel.study_id == study._study_id)
+            .group_by(models.TrialModel.state)
+        )
+        with backend.engine.connect() as conn:
+            return {TrialState[s.name]: int(n) for s, n in conn.execute(query)}
+    out: dict[TrialState, int] = {}
+    for t in study.get_trials(deepcopy=False):
+        out[t.state] = out.get(t.state, 0) + 1
+    return out
+
+
+def set_user_attrs(trial: optuna.Trial, attrs: dict[str, Any]) -> None:
+    """``trial.set_user_attr(k, v)`` for each item; on an RDB storage in one transaction."""
+    backend = rdb_backend(trial.storage)
+    if backend is None or not hasattr(backend, "_set_trial_attr_without_commit"):
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        return
+    from optuna.storages._rdb import models
+    from optuna.storages._rdb.storage import _create_scoped_session
+
+    with _create_scoped_session(backend.scoped_session, True) as session:
+        for k, v in attrs.items():
+            backend._set_trial_attr_without_commit(
+                session, models.TrialUserAttributeModel, trial._trial_id, k, v
+            )
+    trial._cached_frozen_trial.user_attrs.update(attrs)  # what Trial.set_user_attr keeps
+
+
+class _ParamBuffer:
+    """Stands in for a trial's storage while its parameters are suggested: keeps
+    the parameter writes, passes every other call (reads too) to the storage."""
+
+    def __init__(self, storage: Any) -> None:
+        self._storage = storage
+        self.params: list[tuple[str, float, Any]] = []
+
+    def set_trial_param(self, trial_id: int, name: str, value: float, distribution: Any) -> None:
+        self.params.append((name, value, distribution))
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._storage, name)
+
+
+@contextlib.contextmanager
+def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None]:
+    """Write the parameters that ``trial.suggest_*`` calls in the block make, and
+    the user attributes ``attrs``, in one transaction at the end of the block.
+
+    ``Trial.suggest_*`` writes each parameter in a transaction of its own
+    (about 1 ms each on SQLite); this is the same rows through RDBStorage's
+    own per-row method, with the distribution check that Optuna's
+    ``_CachedStorage`` does. The samplers still see every stored trial: the
+    block's reads go to the storage, and the trial being suggested has no
+    parameter it could read before its first suggestion in either case. If
+    the block raises, nothing of it is written but ``attrs``. Other storages:
+    Optuna's calls, one by one.
+    """
+    from optuna.storages._cached_storage import _CachedStorage
+
+    cached = trial.storage
+    backend = rdb_backend(cached)
+    usable = (
+        isinstance(cached, _CachedStorage)
+        and backend is not None
+        and hasattr(backend, "_set_trial_param_without_commit")
+        and hasattr(backend, "_set_trial_attr_without_commit")
+        and hasattr(cached, "_studies")
+    )
+    if not usable:
+        yield
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        return
+    assert backend is not None
+    buffer = _ParamBuffer(cached)
+    trial.storage = buffer  # type: ignore[assignment]  # what Trial._suggest writes through
+    try:
+        yield
+    except BaseException:
+        trial.storage = cached
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        raise
+    trial.storage = cached
+    from optuna.storages._rdb import models
+    from optuna.storages._rdb.storage import _create_scoped_session
+
+    tid = trial._trial_id
+    with cached._lock:
+        study_id, _ = cached._trial_id_to_study_id_and_number[tid]
+        known = cached._studies[study_id].param_distribution
+        with _create_scoped_session(backend.scoped_session, True) as session:
+            for name, value, dist in buffer.params:
+                backend._set_trial_param_without_commit(
+                    session, tid, name, value, dist, known.get(name)
+                )
+            for k, v in attrs.items():
+                backend._set_trial_attr_without_commit(
+                    session, models.TrialUserAttributeModel, tid, k, v
+                )
+        for name, _, dist in buffer.params:
+            known.setdefault(name, dist)
+    trial._cached_frozen_trial.user_attrs.update(attrs)
+
+
 def fail_stale_trials(study: optuna.Study) -> None:
     """Optuna's ``fail_stale_trials`` (fails silent trials, runs the retry callback)."""
     with warnings.catch_warnings():

@@ -32,10 +32,17 @@ from optuna.exceptions import ExperimentalWarning
 from optuna.trial import FrozenTrial, TrialState
 
 from mwt.solvers.cache import instance_cache
-from mwt.tuning.racing import Race, TrialError, worker_name
+from mwt.tuning.racing import Race, TrialError
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
-from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+from mwt.tuning.storage import (
+    TrialLock,
+    fail_stale_trials,
+    heartbeat,
+    open_storage,
+    set_user_attrs,
+    trial_states,
+)
 
 log = logging.getLogger(__name__)
 
@@ -65,13 +72,17 @@ class Counts:
 
 def counts(study: optuna.Study | list[FrozenTrial]) -> Counts:
     """The study's trials by state (``study``: the study, or its trials just read)."""
-    trials = study if isinstance(study, list) else study.get_trials(deepcopy=False)
-    state = [t.state for t in trials]
+    if isinstance(study, list):
+        n: dict[TrialState, int] = {}
+        for t in study:
+            n[t.state] = n.get(t.state, 0) + 1
+    else:
+        n = trial_states(study)
     return Counts(
-        finished=sum(s in FINISHED for s in state),
-        running=state.count(TrialState.RUNNING),
-        waiting=state.count(TrialState.WAITING),
-        failed=state.count(TrialState.FAIL),
+        finished=sum(n.get(s, 0) for s in FINISHED),
+        running=n.get(TrialState.RUNNING, 0),
+        waiting=n.get(TrialState.WAITING, 0),
+        failed=n.get(TrialState.FAIL, 0),
     )
 
 
@@ -132,8 +143,10 @@ def run_worker(
     with instance_cache([setup.solver.name], setup.cache_size):
         while True:
             with lock.held():
-                fail_stale_trials(study)
                 c = counts(study)
+                if c.running:  # a stale trial is a running one: else there is nothing to fail
+                    fail_stale_trials(study)
+                    c = counts(study)
                 trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
             if trial is None:
                 if c.running == 0:
@@ -166,7 +179,6 @@ def run_worker(
 def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTrial:
     """Race one trial under its heartbeat and tell its outcome."""
     storage = study._storage  # the storage the study was loaded with
-    trial.set_user_attr("worker", worker_name())
     value: float | None = None
     with heartbeat(storage, trial._trial_id):
         try:

@@ -142,7 +142,7 @@ class SolverSpec:
             weight=float(total),
             edges=edges,
             seconds=seconds,
-            params=dataclasses.asdict(p),
+            params={f.name: getattr(p, f.name) for f in dataclasses.fields(p)},  # scalars
             seed=seed,
             validation=report,
             trace=protocol.checked_trace(out.get("trace", {}), self.name),

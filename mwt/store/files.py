@@ -26,6 +26,7 @@ import base64
 import contextlib
 import errno
 import fcntl
+import functools
 import json
 import os
 import re
@@ -333,7 +334,7 @@ class RunStore:
         failed = record["status"] != "ok"
         final = self.path(key, failed=failed)
         text = dumps(record)
-        tmp = final.parent / f".{key}.{socket.gethostname()}.{os.getpid()}{TMP_SUFFIX}"
+        tmp = final.parent / f".{key}.{_host()}.{os.getpid()}{TMP_SUFFIX}"
         try:
             self._mkdir(final.parent)
             with open(tmp, "w", encoding="utf-8") as fh:
@@ -414,6 +415,11 @@ class RunStore:
                     os.unlink(entry.path)
                     removed += 1
         return removed
+
+
+@functools.cache
+def _host() -> str:
+    return socket.gethostname()
 
 
 def fsync_dir(path: Path) -> None:

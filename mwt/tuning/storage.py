@@ -296,19 +296,90 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
 def set_user_attrs(trial: optuna.Trial, attrs: dict[str, Any]) -> None:
     """``trial.set_user_attr(k, v)`` for each item; on an RDB storage in one transaction."""
     backend = rdb_backend(trial.storage)
-    if backend is None or not hasattr(backend, "_set_trial_attr_without_commit"):
+    if backend is None or not _rows_writable(backend):
         for k, v in attrs.items():
             trial.set_user_attr(k, v)
         return
-    from optuna.storages._rdb import models
-    from optuna.storages._rdb.storage import _create_scoped_session
-
-    with _create_scoped_session(backend.scoped_session, True) as session:
-        for k, v in attrs.items():
-            backend._set_trial_attr_without_commit(
-                session, models.TrialUserAttributeModel, trial._trial_id, k, v
-            )
+    _write_rows(backend, trial._trial_id, [], attrs, {})
     trial._cached_frozen_trial.user_attrs.update(attrs)  # what Trial.set_user_attr keeps
+
+
+def _rows_writable(backend: RDBStorage) -> bool:
+    """Whether this Optuna's RDBStorage has what :func:`_write_rows` uses."""
+    try:
+        from optuna.storages._rdb import models
+    except ImportError:
+        return False
+    return (
+        hasattr(backend, "engine")
+        and hasattr(backend, "check_trial_is_updatable")
+        and all(
+            hasattr(models, m) for m in ("TrialModel", "TrialParamModel", "TrialUserAttributeModel")
+        )
+    )
+
+
+def _write_rows(
+    backend: RDBStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+    known: dict[str, Any],
+) -> None:
+    """Insert a trial's parameter rows and upsert its user attribute rows in one
+    transaction: the rows and checks of ``RDBStorage.set_trial_param`` and
+    ``set_trial_user_attr`` (the trial exists and is updatable; a parameter's
+    distribution is compatible with the study's earlier one, ``known`` holding
+    those already checked), in 3-5 statements instead of 4-6 per row."""
+    import json
+
+    import sqlalchemy
+    from optuna import distributions
+    from optuna.storages._rdb import models
+
+    trials, rows, user = models.TrialModel, models.TrialParamModel, models.TrialUserAttributeModel
+    with backend.engine.begin() as conn:
+        found = conn.execute(
+            sqlalchemy.select(trials.state, trials.study_id).where(trials.trial_id == trial_id)
+        ).one_or_none()
+        if found is None:
+            raise KeyError(f"No trial with trial_id {trial_id} exists.")
+        backend.check_trial_is_updatable(trial_id, TrialState[found.state.name])
+        new = []
+        for name, value, dist in params:
+            previous = known.get(name)
+            if previous is None:
+                stored = conn.execute(
+                    sqlalchemy.select(rows.distribution_json)
+                    .join(trials, rows.trial_id == trials.trial_id)
+                    .where(trials.study_id == found.study_id, rows.param_name == name)
+                    .limit(1)
+                ).scalar()
+                if stored is not None:
+                    previous = distributions.json_to_distribution(stored)
+            if previous is not None:
+                distributions.check_distribution_compatibility(previous, dist)
+            new.append(
+                {
+                    "trial_id": trial_id,
+                    "param_name": name,
+                    "param_value": value,
+                    "distribution_json": distributions.distribution_to_json(dist),
+                }
+            )
+        if new:
+            conn.execute(sqlalchemy.insert(rows), new)
+        if attrs:
+            conn.execute(
+                sqlalchemy.delete(user).where(user.trial_id == trial_id, user.key.in_(list(attrs)))
+            )
+            conn.execute(
+                sqlalchemy.insert(user),
+                [
+                    {"trial_id": trial_id, "key": k, "value_json": json.dumps(v)}
+                    for k, v in attrs.items()
+                ],
+            )
 
 
 class _ParamBuffer:
@@ -347,8 +418,7 @@ def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None
     usable = (
         isinstance(cached, _CachedStorage)
         and backend is not None
-        and hasattr(backend, "_set_trial_param_without_commit")
-        and hasattr(backend, "_set_trial_attr_without_commit")
+        and _rows_writable(backend)
         and hasattr(cached, "_studies")
     )
     if not usable:
@@ -367,22 +437,11 @@ def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None
             trial.set_user_attr(k, v)
         raise
     trial.storage = cached
-    from optuna.storages._rdb import models
-    from optuna.storages._rdb.storage import _create_scoped_session
-
     tid = trial._trial_id
     with cached._lock:
         study_id, _ = cached._trial_id_to_study_id_and_number[tid]
         known = cached._studies[study_id].param_distribution
-        with _create_scoped_session(backend.scoped_session, True) as session:
-            for name, value, dist in buffer.params:
-                backend._set_trial_param_without_commit(
-                    session, tid, name, value, dist, known.get(name)
-                )
-            for k, v in attrs.items():
-                backend._set_trial_attr_without_commit(
-                    session, models.TrialUserAttributeModel, tid, k, v
-                )
+        _write_rows(backend, tid, buffer.params, attrs, known)
         for name, _, dist in buffer.params:
             known.setdefault(name, dist)
     trial._cached_frozen_trial.user_attrs.update(attrs)

@@ -40,7 +40,6 @@ from mwt.tuning.storage import (
     fail_stale_trials,
     heartbeat,
     open_storage,
-    set_user_attrs,
     trial_states,
 )
 

@@ -22,6 +22,7 @@ adds it through the same Optuna interface.
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import threading
 import time
@@ -253,14 +254,16 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
         thread.join()
 
 
-# -- fewer storage round trips on an RDB storage -------------------------------------
+# -- fewer storage round trips per trial ---------------------------------------------
 #
-# Optuna's RDBStorage (SQLAlchemy) spends about 1 ms of CPU per call, most of it
-# in the ORM's session around a few SQL statements; a tuning trial of short runs
-# makes dozens. The helpers below do the same writes and reads in one session
-# (or one aggregate query) through RDBStorage's own per-row methods, and fall
-# back to Optuna's public calls on any other storage (the journal's calls are
-# in memory) or when an Optuna version lacks those methods.
+# Each Optuna storage call is a round trip: on RDBStorage (SQLAlchemy) about
+# 1 ms of CPU, most of it in the ORM's session around 4-6 SQL statements; on
+# the journal an appended line with an fsync (milliseconds of wall time on a
+# busy disk). A tuning trial of short runs makes dozens. The helpers below
+# make the same writes (rows or journal lines, with the same checks) in one
+# transaction or one append, and read the trial counts in one aggregate query;
+# they fall back to Optuna's public calls, one by one, on any other storage or
+# an Optuna version without the internals they use.
 
 
 def rdb_backend(storage: Any) -> RDBStorage | None:
@@ -293,15 +296,145 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
     return out
 
 
+#: (trial id, [(parameter, internal value, distribution)], user attributes) -> None
+Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any]], None]
+
+
+def _writer(storage: Any) -> Writer | None:
+    """The one-round-trip writer of a trial's rows on ``storage``, or None."""
+    from optuna.storages._cached_storage import _CachedStorage
+
+    if isinstance(storage, JournalStorage):
+        if all(hasattr(storage, a) for a in ("_thread_lock", "_backend", "_sync_with_backend")):
+            return functools.partial(_journal_write, storage)
+        return None
+    backend = rdb_backend(storage)
+    if (
+        isinstance(storage, _CachedStorage)
+        and backend is not None
+        and _rows_writable(backend)
+        and all(
+            hasattr(storage, a) for a in ("_lock", "_studies", "_trial_id_to_study_id_and_number")
+        )
+    ):
+        return functools.partial(_cached_rdb_write, storage, backend)
+    return None
+
+
 def set_user_attrs(trial: optuna.Trial, attrs: dict[str, Any]) -> None:
-    """``trial.set_user_attr(k, v)`` for each item; on an RDB storage in one transaction."""
-    backend = rdb_backend(trial.storage)
-    if backend is None or not _rows_writable(backend):
+    """``trial.set_user_attr(k, v)`` for each item, in one round trip."""
+    write = _writer(trial.storage)
+    if write is None:
         for k, v in attrs.items():
             trial.set_user_attr(k, v)
         return
-    _write_rows(backend, trial._trial_id, [], attrs, {})
+    write(trial._trial_id, [], attrs)
     trial._cached_frozen_trial.user_attrs.update(attrs)  # what Trial.set_user_attr keeps
+
+
+class _ParamBuffer:
+    """Stands in for a trial's storage while its parameters are suggested: keeps
+    the parameter writes, passes every other call (reads too) to the storage."""
+
+    def __init__(self, storage: Any) -> None:
+        self._storage = storage
+        self.params: list[tuple[str, float, Any]] = []
+
+    def set_trial_param(self, trial_id: int, name: str, value: float, distribution: Any) -> None:
+        self.params.append((name, value, distribution))
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._storage, name)
+
+
+@contextlib.contextmanager
+def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None]:
+    """Write the parameters that ``trial.suggest_*`` calls in the block make, and
+    the user attributes ``attrs``, in one round trip at the end of the block.
+
+    ``Trial.suggest_*`` writes each parameter in a round trip of its own;
+    here the same rows (or journal lines) are written together, with the
+    checks Optuna makes (the trial is updatable, a parameter's distribution
+    is compatible with the study's). The samplers still read every stored
+    trial during the block: the trial being suggested has no parameter that
+    they could read before its first suggestion either way, and each
+    parameter is suggested once. If the block raises, nothing of it is
+    written but ``attrs``.
+    """
+    storage = trial.storage
+    write = _writer(storage)
+    if write is None:
+        yield
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        return
+    buffer = _ParamBuffer(storage)
+    trial.storage = buffer  # type: ignore[assignment]  # what Trial._suggest writes through
+    try:
+        yield
+    except BaseException:
+        trial.storage = storage
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        raise
+    trial.storage = storage
+    write(trial._trial_id, buffer.params, attrs)
+    trial._cached_frozen_trial.user_attrs.update(attrs)
+
+
+def _journal_write(
+    storage: JournalStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+) -> None:
+    """The journal lines of ``set_trial_param`` and ``set_trial_user_attr``, in one
+    append (one lock, one fsync); replaying them makes Optuna's checks."""
+    from optuna.distributions import distribution_to_json
+    from optuna.storages.journal._storage import JournalOperation
+
+    worker = storage._replay_result.worker_id
+    logs: list[dict[str, Any]] = [
+        {
+            "op_code": JournalOperation.SET_TRIAL_PARAM,
+            "worker_id": worker,
+            "trial_id": trial_id,
+            "param_name": name,
+            "param_value_internal": value,
+            "distribution": distribution_to_json(dist),
+        }
+        for name, value, dist in params
+    ]
+    logs += [
+        {
+            "op_code": JournalOperation.SET_TRIAL_USER_ATTR,
+            "worker_id": worker,
+            "trial_id": trial_id,
+            "user_attr": {k: v},
+        }
+        for k, v in attrs.items()
+    ]
+    if not logs:
+        return
+    with storage._thread_lock:
+        storage._backend.append_logs(logs)
+        storage._sync_with_backend()
+
+
+def _cached_rdb_write(
+    storage: Any,
+    backend: RDBStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+) -> None:
+    """:func:`_write_rows` with the distributions ``_CachedStorage`` has checked."""
+    with storage._lock:
+        study_id, _ = storage._trial_id_to_study_id_and_number[trial_id]
+        known = storage._studies[study_id].param_distribution
+        _write_rows(backend, trial_id, params, attrs, known)
+        for name, _, dist in params:
+            known.setdefault(name, dist)
 
 
 def _rows_writable(backend: RDBStorage) -> bool:
@@ -310,12 +443,11 @@ def _rows_writable(backend: RDBStorage) -> bool:
         from optuna.storages._rdb import models
     except ImportError:
         return False
+    tables = ("TrialModel", "TrialParamModel", "TrialUserAttributeModel")
     return (
         hasattr(backend, "engine")
         and hasattr(backend, "check_trial_is_updatable")
-        and all(
-            hasattr(models, m) for m in ("TrialModel", "TrialParamModel", "TrialUserAttributeModel")
-        )
+        and all(hasattr(models, m) for m in tables)
     )
 
 
@@ -380,71 +512,6 @@ def _write_rows(
                     for k, v in attrs.items()
                 ],
             )
-
-
-class _ParamBuffer:
-    """Stands in for a trial's storage while its parameters are suggested: keeps
-    the parameter writes, passes every other call (reads too) to the storage."""
-
-    def __init__(self, storage: Any) -> None:
-        self._storage = storage
-        self.params: list[tuple[str, float, Any]] = []
-
-    def set_trial_param(self, trial_id: int, name: str, value: float, distribution: Any) -> None:
-        self.params.append((name, value, distribution))
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self._storage, name)
-
-
-@contextlib.contextmanager
-def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None]:
-    """Write the parameters that ``trial.suggest_*`` calls in the block make, and
-    the user attributes ``attrs``, in one transaction at the end of the block.
-
-    ``Trial.suggest_*`` writes each parameter in a transaction of its own
-    (about 1 ms each on SQLite); this is the same rows through RDBStorage's
-    own per-row method, with the distribution check that Optuna's
-    ``_CachedStorage`` does. The samplers still see every stored trial: the
-    block's reads go to the storage, and the trial being suggested has no
-    parameter it could read before its first suggestion in either case. If
-    the block raises, nothing of it is written but ``attrs``. Other storages:
-    Optuna's calls, one by one.
-    """
-    from optuna.storages._cached_storage import _CachedStorage
-
-    cached = trial.storage
-    backend = rdb_backend(cached)
-    usable = (
-        isinstance(cached, _CachedStorage)
-        and backend is not None
-        and _rows_writable(backend)
-        and hasattr(cached, "_studies")
-    )
-    if not usable:
-        yield
-        for k, v in attrs.items():
-            trial.set_user_attr(k, v)
-        return
-    assert backend is not None
-    buffer = _ParamBuffer(cached)
-    trial.storage = buffer  # type: ignore[assignment]  # what Trial._suggest writes through
-    try:
-        yield
-    except BaseException:
-        trial.storage = cached
-        for k, v in attrs.items():
-            trial.set_user_attr(k, v)
-        raise
-    trial.storage = cached
-    tid = trial._trial_id
-    with cached._lock:
-        study_id, _ = cached._trial_id_to_study_id_and_number[tid]
-        known = cached._studies[study_id].param_distribution
-        _write_rows(backend, tid, buffer.params, attrs, known)
-        for name, _, dist in buffer.params:
-            known.setdefault(name, dist)
-    trial._cached_frozen_trial.user_attrs.update(attrs)
 
 
 def fail_stale_trials(study: optuna.Study) -> None:

@@ -1,0 +1,134 @@
+"""The one-round-trip storage helpers of the tuning workers, on real SQLite and
+journal storages: they must store exactly what Optuna's one-by-one calls store,
+with the same checks."""
+
+from __future__ import annotations
+
+import collections
+from pathlib import Path
+
+import optuna
+import pytest
+from optuna.exceptions import UpdateFinishedTrialError
+from optuna.trial import TrialState
+
+from mwt.tuning.storage import (
+    StorageTarget,
+    one_transaction,
+    open_storage,
+    set_user_attrs,
+    trial_states,
+)
+from mwt.tuning.worker import quiet_optuna
+
+KINDS = ["sqlite", "journal"]
+
+#: one parameter of each kind the search spaces make
+SETTING = {"a": 0.25, "r": 0.05, "k": 30, "elitist": True, "h": "inverse_weight"}
+
+
+def _target(tmp_path: Path, kind: str) -> StorageTarget:
+    if kind == "sqlite":
+        return StorageTarget("sqlite", f"sqlite:///{tmp_path / 'optuna.db'}", 10, 30, 3)
+    return StorageTarget("journal", str(tmp_path / "journal.log"), 10, 30, 3)
+
+
+def _study(tmp_path: Path, kind: str, create: bool = True) -> optuna.Study:
+    """The study ``s`` on a fresh storage object (no cache shared with other calls)."""
+    quiet_optuna()
+    storage = open_storage(_target(tmp_path, kind))
+    if create:
+        return optuna.create_study(study_name="s", storage=storage, load_if_exists=True)
+    return optuna.load_study(study_name="s", storage=storage)
+
+
+def _suggest(trial: optuna.Trial) -> dict:
+    return {
+        "a": trial.suggest_float("a", 0.0, 3.0),
+        "r": trial.suggest_float("r", 0.01, 1.0, log=True),
+        "k": trial.suggest_int("k", 10, 80, step=10),
+        "elitist": trial.suggest_categorical("elitist", [False, True]),
+        "h": trial.suggest_categorical("h", ["inverse_weight", "inverse_length"]),
+    }
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_trial_states_count_what_get_trials_reads(tmp_path, kind):
+    study = _study(tmp_path, kind)
+    assert trial_states(study) == {}
+    for state in (TrialState.COMPLETE, TrialState.COMPLETE, TrialState.PRUNED, TrialState.FAIL):
+        trial = study.ask()
+        study.tell(trial, 1.0 if state == TrialState.COMPLETE else None, state=state)
+    study.ask()  # left running
+    study.enqueue_trial({"a": 1.0})  # waiting
+    expected = collections.Counter(t.state for t in study.get_trials(deepcopy=False))
+    assert trial_states(study) == dict(expected)
+    assert trial_states(study)[TrialState.COMPLETE] == 2
+    assert trial_states(_study(tmp_path, kind, create=False)) == dict(expected)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_one_transaction_stores_what_the_suggestions_store(tmp_path, kind):
+    study = _study(tmp_path, kind)
+    study.enqueue_trial(SETTING)
+    study.enqueue_trial(SETTING)
+    batched, plain = study.ask(), study.ask()
+    with one_transaction(batched, {"worker": "w1"}):
+        got = _suggest(batched)
+    assert got == _suggest(plain) == SETTING
+    plain.set_user_attr("worker", "w1")
+    assert batched.params == plain.params and batched.user_attrs == {"worker": "w1"}
+    # read back through another storage object: what is in the file or database
+    stored = {t.number: t for t in _study(tmp_path, kind, create=False).get_trials()}
+    a, b = stored[batched.number], stored[plain.number]
+    assert a.params == b.params == SETTING
+    assert a.distributions == b.distributions
+    assert a.user_attrs == b.user_attrs == {"worker": "w1"}
+    assert a.state == TrialState.RUNNING
+    # the trial reads its parameters back as a suggestion does (no second write)
+    with one_transaction(batched, {}):
+        assert batched.suggest_float("a", 0.0, 3.0) == SETTING["a"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_one_transaction_checks_the_distributions_as_optuna_does(tmp_path, kind):
+    study = _study(tmp_path, kind)
+    first = study.ask()
+    first.suggest_float("a", 0.0, 3.0)
+    # a parameter whose distribution changed kind: Optuna refuses it, from its cache
+    # of the study's distributions and (on a fresh storage object) from the storage
+    for s in (study, _study(tmp_path, kind, create=False)):
+        trial = s.ask()
+        with pytest.raises(ValueError), one_transaction(trial, {}):
+            trial.suggest_categorical("a", ["x", "y"])
+        assert "a" not in _study(tmp_path, kind, create=False).trials[trial.number].params
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_a_block_that_raises_stores_only_the_attributes(tmp_path, kind):
+    study = _study(tmp_path, kind)
+    trial = study.ask()
+    with pytest.raises(RuntimeError, match="boom"), one_transaction(trial, {"worker": "w"}):
+        trial.suggest_float("a", 0.0, 3.0)
+        raise RuntimeError("boom")
+    stored = _study(tmp_path, kind, create=False).trials[trial.number]
+    assert stored.params == {} and stored.user_attrs == {"worker": "w"}
+    assert trial.storage is study._storage  # the trial writes through its storage again
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_set_user_attrs_replaces_values_and_refuses_a_finished_trial(tmp_path, kind):
+    study = _study(tmp_path, kind)
+    trial = study.ask()
+    set_user_attrs(trial, {"runs": 3, "mean_gap_pct": 1.5, "worker": "w"})
+    set_user_attrs(trial, {"runs": 7, "solver_seconds": 0.25})
+    want = {"runs": 7, "mean_gap_pct": 1.5, "worker": "w", "solver_seconds": 0.25}
+    assert trial.user_attrs == want
+    assert _study(tmp_path, kind, create=False).trials[trial.number].user_attrs == want
+    study.tell(trial, 1.0)
+    with pytest.raises(UpdateFinishedTrialError):
+        set_user_attrs(trial, {"runs": 8})
+    later = study.ask()
+    study.tell(later, 2.0)
+    with pytest.raises(UpdateFinishedTrialError), one_transaction(later, {}):
+        later.suggest_float("a", 0.0, 3.0)

@@ -39,7 +39,9 @@ def _assert_store_clean(base, name, total):
         rec = json.loads(p.read_text())  # no corrupt or partial record
         assert rec["key"] == p.name.split(".")[0] and rec["status"] == "ok"
     leftovers = [p for p in (base / name / "runs").rglob("*") if p.is_file() and p not in files]
-    assert not [p for p in leftovers if not p.name.endswith(".tmp")]
+    claims = base / name / "runs" / ".claims"  # the claims' lock file: always empty
+    assert not claims.exists() or claims.stat().st_size == 0
+    assert not [p for p in leftovers if not p.name.endswith(".tmp") and p != claims]
 
 
 def test_sigkill_halfway_then_resume(tmp_path):

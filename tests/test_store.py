@@ -145,6 +145,45 @@ def test_claim_is_exclusive_and_released(tmp_path):
     assert not any(p.name.endswith(".lock") for p in store.runs_dir.rglob("*"))
 
 
+@pytest.mark.parametrize("range_locks", [True, False], ids=["claims-file", "lock-files"])
+def test_a_claim_held_by_another_process_is_refused_and_freed_by_sigkill(tmp_path, range_locks):
+    import signal
+    import subprocess
+    import sys
+
+    from mwt.store.files import F_OFD_SETLK
+
+    if range_locks and F_OFD_SETLK is None:
+        pytest.skip("no open-file-description locks on this platform (claims use lock files)")
+    store = RunStore(tmp_path / "e")
+    store._range_locks = range_locks
+    k, other = run_key(**KEY_ARGS), run_key(**{**KEY_ARGS, "seed": 99})
+    holder = (
+        "import sys, time\n"
+        "from mwt.store.files import RunStore\n"
+        "s = RunStore(sys.argv[1]); s._range_locks = sys.argv[3] == '1'\n"
+        "with s.claim(sys.argv[2]) as held:\n"
+        "    print('held' if held else 'refused', flush=True)\n"
+        "    time.sleep(60)\n"
+    )
+    args = [sys.executable, "-c", holder, str(store.root), k, "1" if range_locks else "0"]
+    child = subprocess.Popen(args, stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout is not None and child.stdout.readline().strip() == "held"
+        with store.claim(k) as mine:
+            assert not mine  # the other process executes it
+        with store.claim(other) as mine:
+            assert mine  # another key is free
+    finally:
+        child.send_signal(signal.SIGKILL)
+        child.wait()
+    with store.claim(k) as mine:
+        assert mine  # the kernel released the dead holder's lock
+    left = sorted(p.name for p in store.runs_dir.rglob("*") if p.is_file())
+    assert left == ([".claims"] if range_locks else [])  # no per-run file is left behind
+    assert store.scan() == (set(), set())
+
+
 def test_stale_temp_of_dead_process_is_removed(tmp_path):
     import socket
     import subprocess

@@ -5,7 +5,8 @@ Layout::
     experiments/<name>/
         runs/<key[:2]>/<key>.json          a finished run (status "ok")
         runs/<key[:2]>/<key>.failed.json   a failed run (solver error, invalid result)
-        runs/<key[:2]>/<key>.lock          held (flock) while a process executes the run
+        runs/.claims                       its bytes are locked while processes execute runs
+        runs/<key[:2]>/<key>.lock          ... or, without byte-range locks, these (flock)
         quarantine/<key>[.failed].json     corrupt records moved aside (the runs are redone)
         configs/<hash>.yaml                the resolved config of every job of the study
         study.yaml                         the last job's config (older studies have only this)
@@ -27,10 +28,12 @@ import contextlib
 import errno
 import fcntl
 import functools
+import hashlib
 import json
 import os
 import re
 import socket
+import struct
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
@@ -46,6 +49,15 @@ BASE_ENV = "MWT_EXPERIMENTS"
 OK_SUFFIX = ".json"
 FAILED_SUFFIX = ".failed.json"
 LOCK_SUFFIX = ".lock"
+#: in ``runs/``: the file whose bytes :meth:`RunStore.claim` locks (it stays empty)
+CLAIMS = ".claims"
+
+#: Linux's open-file-description lock command (None elsewhere: claims use lock files)
+F_OFD_SETLK: int | None = getattr(fcntl, "F_OFD_SETLK", None)
+if struct.calcsize("@q") != 8 or struct.calcsize("@hhqqi") > 32:
+    F_OFD_SETLK = None  # a ``struct flock`` layout this module does not pack
+#: errors of a filesystem that refuses byte-range locks (claims then use lock files)
+NO_RANGE_LOCKS = (errno.EINVAL, errno.ENOLCK, errno.EOPNOTSUPP, errno.ENOSYS, errno.EOVERFLOW)
 TMP_SUFFIX = ".tmp"
 
 
@@ -166,6 +178,8 @@ class RunStore:
         self._made: set[Path] = set()
         #: False once :meth:`claim` found that this filesystem has no flock
         self.locking = True
+        #: whether :meth:`claim` uses byte-range locks on ``runs/.claims``
+        self._range_locks = F_OFD_SETLK is not None
 
     def _mkdir(self, d: Path) -> None:
         if d not in self._made:
@@ -333,15 +347,21 @@ class RunStore:
         key = record["key"]
         failed = record["status"] != "ok"
         final = self.path(key, failed=failed)
-        text = dumps(record)
+        data = dumps(record).encode("utf-8")
         tmp = final.parent / f".{key}.{_host()}.{os.getpid()}{TMP_SUFFIX}"
         try:
             self._mkdir(final.parent)
-            with open(tmp, "w", encoding="utf-8") as fh:
-                fh.write(text)
+            # os-level calls: a run's record is a few KB, and Python's file object
+            # costs more system calls (fstat, ioctl, lseek) than the write itself
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC, 0o666)
+            try:
+                view = memoryview(data)
+                while view:
+                    view = view[os.write(fd, view) :]
                 if fsync:
-                    fh.flush()
-                    os.fsync(fh.fileno())
+                    os.fsync(fd)
+            finally:
+                os.close(fd)
             os.replace(tmp, final)
             if fsync:  # the rename itself: the folder's entry
                 fsync_dir(final.parent)
@@ -360,11 +380,45 @@ class RunStore:
     def claim(self, key: str) -> Iterator[bool]:
         """Hold the run's lock while executing it; yields False if another process has it.
 
-        The lock is an ``flock`` on ``<key>.lock``: the kernel releases it when
-        its holder dies, even by SIGKILL, so a crashed run never blocks a rerun.
-        The caller must re-check :meth:`has` after a True claim: another process
+        The lock is a byte-range lock on ``runs/.claims``, one byte per key
+        (an open-file-description lock, Linux's ``F_OFD_SETLK``): no file is
+        created or removed per run. Where those locks are missing (not Linux,
+        or a filesystem that refuses them) it is an ``flock`` on
+        ``<key>.lock``. Either way the kernel releases the lock when its holder
+        dies, even by SIGKILL, so a crashed run never blocks a rerun, and two
+        claims of one key exclude each other even within one process. The
+        caller must re-check :meth:`has` after a True claim: another process
         may have finished the run just before.
         """
+        if self._range_locks:
+            fd = self._claims_fd()
+            try:
+                held = _range_lock(fd, key)
+            except OSError as e:
+                os.close(fd)
+                if e.errno not in NO_RANGE_LOCKS:
+                    raise
+                self._range_locks = False  # this filesystem: the lock files below
+            else:
+                try:
+                    yield held
+                finally:
+                    os.close(fd)  # releases the lock (the only descriptor of its file description)
+                return
+        with self._claim_file(key) as held:
+            yield held
+
+    def _claims_fd(self) -> int:
+        path = self.runs_dir / CLAIMS
+        try:
+            return os.open(path, os.O_RDWR | os.O_CLOEXEC)
+        except FileNotFoundError:
+            self._mkdir(self.runs_dir)
+            return os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+
+    @contextlib.contextmanager
+    def _claim_file(self, key: str) -> Iterator[bool]:
+        """The claim as an ``flock`` on ``<key>.lock``, created and removed per run."""
         lock = self._dir(key) / (key + LOCK_SUFFIX)
         self._mkdir(lock.parent)
         fd = os.open(lock, os.O_CREAT | os.O_RDWR, 0o644)
@@ -420,6 +474,24 @@ class RunStore:
 @functools.cache
 def _host() -> str:
     return socket.gethostname()
+
+
+def _range_lock(fd: int, key: str) -> bool:
+    """Lock the byte of ``key`` (60 bits of its hash as the offset) in the open
+    file ``fd`` without waiting: True if taken, False if another open file
+    description holds it. Two keys share a byte with probability 2**-60; the
+    cost of a clash would be a wait, never a duplicated run."""
+    assert F_OFD_SETLK is not None
+    offset = int(hashlib.sha256(key.encode()).hexdigest()[:15], 16)
+    # struct flock {short l_type, l_whence; off_t l_start, l_len; pid_t l_pid} (l_pid 0)
+    lock = struct.pack("@hhqqi", fcntl.F_WRLCK, os.SEEK_SET, offset, 1, 0)
+    try:
+        fcntl.fcntl(fd, F_OFD_SETLK, lock.ljust(32, b"\0"))
+    except OSError as e:
+        if e.errno in (errno.EAGAIN, errno.EACCES):
+            return False
+        raise
+    return True
 
 
 def fsync_dir(path: Path) -> None:

@@ -130,3 +130,20 @@ def test_ga_adaptive_constants_reach_the_core_under_their_names() -> None:
     c12 = mwt.solve(pts, "ga", C=0.9, C1=0.1, C2=0.1, **run)
     assert np.array_equal(c.trace["population_mean"], c12.trace["population_mean"])
     assert not np.array_equal(c.trace["population_mean"], default.trace["population_mean"])
+
+
+def test_make_params_checks_a_setting_once_and_still_refuses_a_bad_one() -> None:
+    aco, ga = get_solver("aco"), get_solver("ga")
+    good = aco.make_params(weight="squared", criterion=1, alpha=2, elitist=1)
+    again = aco.make_params(weight="squared", criterion=1, alpha=2, elitist=1)
+    assert again == good and again is not good  # a fresh object from the checked values
+    assert isinstance(again.alpha, float) and again.elitist is True
+    # values equal (and hash-equal) to checked ones but of a refused type still fail
+    with pytest.raises(ValueError, match="criterion = True"):
+        aco.make_params(weight="squared", criterion=True, alpha=2, elitist=1)
+    with pytest.raises(ValueError, match="criterion = 1.0"):
+        aco.make_params(weight="squared", criterion=1.0, alpha=2, elitist=1)
+    # the relations between parameters are checked with the setting
+    ga.make_params(weight="euclidean", popsize=10, tournament_size=4)
+    with pytest.raises(ValueError, match="tournament_size"):
+        ga.make_params(weight="euclidean", popsize=10, tournament_size=40)

@@ -132,3 +132,24 @@ def test_set_user_attrs_replaces_values_and_refuses_a_finished_trial(tmp_path, k
     study.tell(later, 2.0)
     with pytest.raises(UpdateFinishedTrialError), one_transaction(later, {}):
         later.suggest_float("a", 0.0, 3.0)
+
+
+def test_the_worker_cache_answers_only_the_first_read_of_a_trial_it_created(tmp_path):
+    from optuna.storages import RDBStorage
+
+    from mwt.tuning.storage import WorkerCachedStorage
+
+    quiet_optuna()
+    backend = open_storage(_target(tmp_path, "sqlite"))
+    assert isinstance(backend, RDBStorage)
+    study = optuna.create_study(study_name="s", storage=WorkerCachedStorage(backend))
+    other = _study(tmp_path, "sqlite", create=False)  # another worker's view
+    trial = study.ask()
+    assert trial._cached_frozen_trial == backend.get_trial(trial._trial_id)  # the same trial
+    other.trials[0]  # another worker can read it ...
+    other._storage.set_trial_user_attr(trial._trial_id, "seen", True)  # ... and write to it
+    assert study._storage.get_trial(trial._trial_id).user_attrs == {"seen": True}
+    study.enqueue_trial({"a": 1.0})
+    queued = study.ask()  # a waiting trial: read from the database, fixed parameters and all
+    assert queued._cached_frozen_trial == backend.get_trial(queued._trial_id)
+    assert queued.suggest_float("a", 0.0, 3.0) == 1.0

@@ -60,6 +60,10 @@ class SolverSpec:
     rust: RustStruct | None = field(default=None, kw_only=True)
     cache: PrecomputeCache[Any] | None = field(default=None, kw_only=True, compare=False)
     params_type: type = field(init=False, repr=False, compare=False)
+    #: make_params' checked values by (weight, typed parameters): each setting checked once
+    _checked: dict[Any, dict[str, Any]] = field(
+        init=False, repr=False, compare=False, default_factory=dict
+    )
 
     def __post_init__(self) -> None:
         names = [p.name for p in self.param_specs]
@@ -88,6 +92,13 @@ class SolverSpec:
         """The parameter object of ``params`` (the others at their defaults),
         every value checked against its declaration and the relations between
         them (with ``weight`` when given); ValueError names the first bad one."""
+        try:  # the same parameters again (the runs of one setting): checked once
+            memo = (weight, tuple((k, type(v), v) for k, v in sorted(params.items())))
+            values = self._checked.get(memo)
+        except TypeError:  # an unhashable value: checked below, where it fails
+            memo, values = None, None
+        if values is not None:
+            return self.params_type(**values)
         known = {p.name for p in self.param_specs}
         unknown = sorted(set(params) - known)
         if unknown:
@@ -102,6 +113,10 @@ class SolverSpec:
         }
         if self.relations is not None:
             self.relations(values, weight, where)
+        if memo is not None:
+            if len(self._checked) >= 1024:
+                self._checked.clear()
+            self._checked[memo] = values
         return self.params_type(**values)
 
     def run_params(self, params: Any) -> dict[str, Any]:

@@ -22,6 +22,7 @@ adds it through the same Optuna interface.
 from __future__ import annotations
 
 import contextlib
+import copy
 import functools
 import hashlib
 import threading
@@ -35,6 +36,7 @@ from typing import Any
 import optuna
 from optuna.exceptions import ExperimentalWarning
 from optuna.storages import JournalStorage, RDBStorage, RetryHeartbeatStaleTrialCallback
+from optuna.storages._cached_storage import _CachedStorage  # what load_study wraps RDBStorage in
 from optuna.storages._heartbeat import BaseHeartbeat  # the interface RDBStorage implements
 from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
@@ -266,6 +268,35 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
 # an Optuna version without the internals they use.
 
 
+class WorkerCachedStorage(_CachedStorage):
+    """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
+    that also answers the first read of a trial it has just created.
+
+    ``Study.ask`` creates a trial and reads it right back (``Trial.__init__``),
+    a round trip of 6 queries for what the insert returned: a running trial
+    with a number, a start time and nothing else, which no other worker
+    writes to before it has run for a grace period. Every later read of the
+    trial goes to the database, as in Optuna's cache.
+    """
+
+    def __init__(self, backend: RDBStorage) -> None:
+        super().__init__(backend)
+        self._fresh: int | None = None
+
+    def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
+        trial_id = super().create_new_trial(study_id, template_trial)
+        self._fresh = trial_id if template_trial is None else None
+        return trial_id
+
+    def get_trial(self, trial_id: int) -> FrozenTrial:
+        if trial_id == self._fresh:
+            self._fresh = None
+            with self._lock:
+                study_id, number = self._trial_id_to_study_id_and_number[trial_id]
+                return copy.deepcopy(self._studies[study_id].trials[number])
+        return super().get_trial(trial_id)
+
+
 def rdb_backend(storage: Any) -> RDBStorage | None:
     """The RDBStorage under ``storage`` (Optuna wraps it in a ``_CachedStorage``), if any."""
     backend = getattr(storage, "_backend", storage)
@@ -302,8 +333,6 @@ Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any]], None]
 
 def _writer(storage: Any) -> Writer | None:
     """The one-round-trip writer of a trial's rows on ``storage``, or None."""
-    from optuna.storages._cached_storage import _CachedStorage
-
     if isinstance(storage, JournalStorage):
         if all(hasattr(storage, a) for a in ("_thread_lock", "_backend", "_sync_with_backend")):
             return functools.partial(_journal_write, storage)

@@ -29,6 +29,7 @@ from typing import Any
 
 import optuna
 from optuna.exceptions import ExperimentalWarning
+from optuna.storages import RDBStorage
 from optuna.trial import FrozenTrial, TrialState
 
 from mwt.solvers.cache import instance_cache
@@ -37,6 +38,7 @@ from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
 from mwt.tuning.storage import (
     TrialLock,
+    WorkerCachedStorage,
     fail_stale_trials,
     heartbeat,
     open_storage,
@@ -95,9 +97,12 @@ def quiet_optuna() -> None:
 
 def load(setup: TuneSetup, worker: int) -> optuna.Study:
     """The study, with this worker's sampler and the pruner."""
+    storage = open_storage(setup.storage)
+    if isinstance(storage, RDBStorage):
+        storage = WorkerCachedStorage(storage)  # what load_study would wrap it in, and more
     return optuna.load_study(
         study_name=setup.name,
-        storage=open_storage(setup.storage),
+        storage=storage,
         sampler=make_sampler(setup.sampler, setup.space, worker),
         pruner=make_pruner(setup.pruner),
     )

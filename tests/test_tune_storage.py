@@ -153,3 +153,22 @@ def test_the_worker_cache_answers_only_the_first_read_of_a_trial_it_created(tmp_
     queued = study.ask()  # a waiting trial: read from the database, fixed parameters and all
     assert queued._cached_frozen_trial == backend.get_trial(queued._trial_id)
     assert queued.suggest_float("a", 0.0, 3.0) == 1.0
+
+
+def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):
+    from mwt.tuning.storage import WorkerCachedStorage
+
+    quiet_optuna()
+    storage = WorkerCachedStorage(open_storage(_target(tmp_path, "sqlite")))  # type: ignore[arg-type]
+    study = optuna.create_study(study_name="s", storage=storage)
+    storage.none_waiting()  # the worker counted none: this ask creates a trial without looking
+    assert study.ask().number == 0
+    storage.none_waiting()
+    study.get_trials()  # any other read clears the mark ...
+    study.enqueue_trial({"a": 2.0})
+    popped = study.ask()  # ... so the waiting trial is found
+    assert popped.number == 1 and popped.suggest_float("a", 0.0, 3.0) == 2.0
+    study.enqueue_trial({"a": 1.0})  # creating a trial clears it too
+    storage.none_waiting()
+    storage.create_new_trial(study._study_id)
+    assert study.ask().suggest_float("a", 0.0, 3.0) == 1.0

@@ -28,7 +28,7 @@ import hashlib
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Container, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -270,7 +270,8 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
 
 class WorkerCachedStorage(_CachedStorage):
     """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
-    that also answers the first read of a trial it has just created.
+    that also answers the first read of a trial it has just created, and skips
+    the look for waiting trials when the worker has just counted none.
 
     ``Study.ask`` creates a trial and reads it right back (``Trial.__init__``),
     a round trip of 6 queries for what the insert returned: a running trial
@@ -282,8 +283,31 @@ class WorkerCachedStorage(_CachedStorage):
     def __init__(self, backend: RDBStorage) -> None:
         super().__init__(backend)
         self._fresh: int | None = None
+        self._none_waiting = False
+
+    def none_waiting(self) -> None:
+        """The caller has just counted no waiting trial, under the trial lock, and
+        asks for a trial now: that ask's look for a waiting one (which reads
+        them with all their rows) is skipped. It is the next ``get_all_trials``
+        call, the first that ``Study.ask`` makes; any call clears the mark.
+        Only lock holders make waiting trials during a study (the stale-trial
+        retries); one enqueued by hand meanwhile waits for the next ask."""
+        self._none_waiting = True
+
+    def get_all_trials(
+        self,
+        study_id: int,
+        deepcopy: bool = True,
+        states: Container[TrialState] | None = None,
+    ) -> list[FrozenTrial]:
+        if self._none_waiting and states is not None and tuple(states) == (TrialState.WAITING,):
+            self._none_waiting = False
+            return []
+        self._none_waiting = False
+        return super().get_all_trials(study_id, deepcopy=deepcopy, states=states)
 
     def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
+        self._none_waiting = False
         trial_id = super().create_new_trial(study_id, template_trial)
         self._fresh = trial_id if template_trial is None else None
         return trial_id

@@ -151,7 +151,11 @@ def run_worker(
                 if c.running:  # a stale trial is a running one: else there is nothing to fail
                     fail_stale_trials(study)
                     c = counts(study)
-                trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
+                trial = None
+                if c.counted < setup.n_trials or c.waiting:
+                    if not c.waiting and isinstance(study._storage, WorkerCachedStorage):
+                        study._storage.none_waiting()  # this ask need not look for one
+                    trial = study.ask()
             if trial is None:
                 if c.running == 0:
                     break

@@ -172,3 +172,32 @@ def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):
     storage.none_waiting()
     storage.create_new_trial(study._study_id)
     assert study.ask().suggest_float("a", 0.0, 3.0) == 1.0
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind):
+    from mwt.tuning.worker import tell
+
+    study = _study(tmp_path, kind)
+    cases = [(TrialState.COMPLETE, 1.5), (TrialState.PRUNED, None), (TrialState.FAIL, None)]
+    for state, value in cases:
+        trial = study.ask()
+        _suggest(trial)
+        trial.set_user_attr("runs", 3)
+        trial.report(2.5, 0)
+        trial.report(0.75, 1)
+        told = tell(study, trial, value, state)
+        stored = _study(tmp_path, kind, create=False).trials[trial.number]
+        assert told.state == stored.state == state
+        assert told.values == stored.values  # a pruned trial's: its last report
+        for field in ("number", "params", "distributions", "user_attrs", "intermediate_values"):
+            assert getattr(told, field) == getattr(stored, field), field
+        assert told.datetime_start == stored.datetime_start
+        assert stored.datetime_complete is not None and told.datetime_complete is not None
+    with pytest.raises(ValueError, match="Cannot tell a COMPLETE trial"):  # Optuna's check
+        tell(study, _asked(study, 0), 1.0, TrialState.COMPLETE)
+
+
+def _asked(study: optuna.Study, number: int) -> optuna.Trial:
+    """The finished trial ``number`` as a Trial object (as a worker would hold it)."""
+    return optuna.Trial(study, study.trials[number]._trial_id)

@@ -25,6 +25,7 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import datetime
 from typing import Any
 
 import optuna
@@ -200,7 +201,43 @@ def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTr
         except BaseException:  # Ctrl-C, SIGTERM, a bug: fail the trial, then stop
             study.tell(trial, state=TrialState.FAIL)
             raise
-    return study.tell(trial, value if state == TrialState.COMPLETE else None, state=state)
+    return tell(study, trial, value if state == TrialState.COMPLETE else None, state)
+
+
+def tell(
+    study: optuna.Study, trial: optuna.Trial, value: float | None, state: TrialState
+) -> FrozenTrial:
+    """``study.tell(trial, value, state=state)``, without its read-back of the trial.
+
+    ``Study.tell`` checks and stores the outcome (Optuna's ``_tell_with_warning``),
+    then reads the whole trial back from the storage to return it (6 queries on
+    an RDB storage). This returns the trial as this worker knows it instead: its
+    number, parameters, attributes and reports, and the state and values told
+    (the completion time is this process's clock). The worker only logs it and
+    shows it in the progress bar.
+    """
+    try:
+        from optuna.study._tell import _tell_with_warning
+    except ImportError:  # another Optuna: its public call
+        return study.tell(trial, value, state=state)
+    told, values, _ = _tell_with_warning(
+        study=study, trial=trial, value_or_values=value, state=state
+    )
+    known = trial._cached_frozen_trial
+    return FrozenTrial(
+        number=trial.number,
+        state=told,
+        value=None,
+        values=values,
+        datetime_start=known.datetime_start,
+        datetime_complete=datetime.now(),
+        params=dict(trial.params),
+        distributions=dict(trial.distributions),
+        user_attrs=dict(trial.user_attrs),
+        system_attrs={},
+        intermediate_values=dict(known.intermediate_values),
+        trial_id=trial._trial_id,
+    )
 
 
 def main(argv: list[str] | None = None) -> int:

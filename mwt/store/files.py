@@ -186,6 +186,13 @@ class RunStore:
             d.mkdir(parents=True, exist_ok=True)
             self._made.add(d)
 
+    def make_folders(self) -> None:
+        """Create ``runs/`` and all 256 key folders now (once per process), so that
+        writing a record never creates its folder: a store that takes many runs
+        (a tuning study) pays the 256 ``mkdir`` at its start, not in its runs."""
+        for i in range(256):
+            self._mkdir(self.runs_dir / f"{i:02x}")
+
     @classmethod
     def for_experiment(cls, name: str, base: str | os.PathLike[str] | None = None) -> RunStore:
         return cls(experiments_base(base) / check_study_name(name))

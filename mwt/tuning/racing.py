@@ -91,7 +91,7 @@ class Race:
         self.setup = setup
         self.refs = refs
         self.store = RunStore.for_experiment(setup.name, setup.base)
-        self.store.runs_dir.mkdir(parents=True, exist_ok=True)
+        self.store.make_folders()  # once per worker, not in its runs
         self.store.remove_stale_temp()
         pruner = str(setup.pruner.get("name"))
         self.per_run = reports_each_run(pruner)

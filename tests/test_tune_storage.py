@@ -201,3 +201,34 @@ def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind
 def _asked(study: optuna.Study, number: int) -> optuna.Trial:
     """The finished trial ``number`` as a Trial object (as a worker would hold it)."""
     return optuna.Trial(study, study.trials[number]._trial_id)
+
+
+def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_path):
+    import sqlalchemy
+    from optuna.storages._rdb import models
+
+    from mwt.tuning.storage import WorkerCachedStorage
+
+    quiet_optuna()
+    backend = open_storage(_target(tmp_path, "sqlite"))
+    storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
+    study = optuna.create_study(study_name="s", storage=storage)
+    trial = study.ask()
+    assert storage._get_stale_trial_ids(study._study_id) == []  # no beat yet: never stale
+    storage.record_heartbeat(trial._trial_id)  # the first beat inserts the row
+    assert storage._get_stale_trial_ids(study._study_id) == []
+    beats = models.TrialHeartbeatModel
+    with backend.engine.begin() as conn:  # the worker fell silent a minute ago
+        conn.execute(
+            sqlalchemy.update(beats).values(
+                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+            )
+        )
+    assert storage._get_stale_trial_ids(study._study_id) == [trial._trial_id]
+    storage.record_heartbeat(trial._trial_id)  # a later beat updates it
+    assert storage._get_stale_trial_ids(study._study_id) == []
+    with backend.engine.connect() as conn:
+        assert (
+            conn.execute(sqlalchemy.select(sqlalchemy.func.count()).select_from(beats)).scalar()
+            == 1
+        )

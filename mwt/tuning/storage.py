@@ -270,8 +270,9 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
 
 class WorkerCachedStorage(_CachedStorage):
     """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
-    that also answers the first read of a trial it has just created, and skips
-    the look for waiting trials when the worker has just counted none.
+    that also answers the first read of a trial it has just created, skips
+    the look for waiting trials when the worker has just counted none, and
+    records a heartbeat in one or two statements.
 
     ``Study.ask`` creates a trial and reads it right back (``Trial.__init__``),
     a round trip of 6 queries for what the insert returned: a running trial
@@ -311,6 +312,26 @@ class WorkerCachedStorage(_CachedStorage):
         trial_id = super().create_new_trial(study_id, template_trial)
         self._fresh = trial_id if template_trial is None else None
         return trial_id
+
+    def record_heartbeat(self, trial_id: int) -> None:
+        """RDBStorage's heartbeat row (the database's time), with SQLAlchemy Core:
+        an update, or an insert for the trial's first beat (Optuna's ORM session
+        reads the row first)."""
+        from optuna.storages._rdb import models
+
+        backend = self._backend
+        beats = getattr(models, "TrialHeartbeatModel", None)
+        if beats is None or not hasattr(backend, "engine"):
+            return super().record_heartbeat(trial_id)
+        import sqlalchemy
+
+        now = sqlalchemy.func.current_timestamp()
+        with backend.engine.begin() as conn:
+            found = conn.execute(
+                sqlalchemy.update(beats).where(beats.trial_id == trial_id).values(heartbeat=now)
+            ).rowcount
+            if not found:
+                conn.execute(sqlalchemy.insert(beats).values(trial_id=trial_id, heartbeat=now))
 
     def get_trial(self, trial_id: int) -> FrozenTrial:
         if trial_id == self._fresh:

@@ -232,3 +232,26 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
             conn.execute(sqlalchemy.select(sqlalchemy.func.count()).select_from(beats)).scalar()
             == 1
         )
+
+
+@pytest.mark.parametrize("how", ["env", "untested_release"])
+def test_the_fast_paths_are_off_for_an_untested_optuna_and_the_public_calls_store_the_same(
+    tmp_path, monkeypatch, how
+):
+    from mwt.tuning import storage as storage_module
+
+    assert storage_module.fast_paths()  # the pinned release (constraints.txt) is a tested one
+    if how == "env":
+        monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
+    else:
+        monkeypatch.setattr(optuna, "__version__", "5.99.0")
+    assert not storage_module.fast_paths()
+    study = _study(tmp_path, "sqlite")
+    assert storage_module._writer(study._storage) is None
+    study.enqueue_trial(SETTING)
+    trial = study.ask()
+    with one_transaction(trial, {"worker": "w1"}):
+        assert _suggest(trial) == SETTING
+    stored = _study(tmp_path, "sqlite", create=False).get_trials()[0]
+    assert stored.params == SETTING and stored.user_attrs == {"worker": "w1"}
+    assert trial_states(study) == {TrialState.RUNNING: 1}

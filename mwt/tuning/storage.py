@@ -25,6 +25,7 @@ import contextlib
 import copy
 import functools
 import hashlib
+import os
 import threading
 import time
 import warnings
@@ -268,6 +269,20 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
 # an Optuna version without the internals they use.
 
 
+#: The Optuna releases whose internals the fast paths were tested against
+#: (tests/test_tune_storage.py compares each with Optuna's public calls on real
+#: SQLite and journal storages). Any other release, or ``MWT_OPTUNA_FAST=0``,
+#: uses Optuna's public calls: slower, never wrong.
+TESTED_OPTUNA = ("5.1.",)
+
+
+def fast_paths() -> bool:
+    """Whether the storage shortcuts below may be used with this Optuna."""
+    if os.environ.get("MWT_OPTUNA_FAST", "1") == "0":
+        return False
+    return optuna.__version__.startswith(TESTED_OPTUNA)
+
+
 class WorkerCachedStorage(_CachedStorage):
     """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
     that also answers the first read of a trial it has just created, skips
@@ -355,7 +370,7 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
     every unfinished trial with its parameters and attributes: 6 queries).
     """
     backend = rdb_backend(study._storage)
-    if backend is not None and hasattr(backend, "engine"):
+    if backend is not None and hasattr(backend, "engine") and fast_paths():
         import sqlalchemy
         from optuna.storages._rdb import models
 
@@ -378,6 +393,8 @@ Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any]], None]
 
 def _writer(storage: Any) -> Writer | None:
     """The one-round-trip writer of a trial's rows on ``storage``, or None."""
+    if not fast_paths():
+        return None
     if isinstance(storage, JournalStorage):
         if all(hasattr(storage, a) for a in ("_thread_lock", "_backend", "_sync_with_backend")):
             return functools.partial(_journal_write, storage)

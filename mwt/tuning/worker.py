@@ -41,6 +41,7 @@ from mwt.tuning.storage import (
     TrialLock,
     WorkerCachedStorage,
     fail_stale_trials,
+    fast_paths,
     heartbeat,
     open_storage,
     trial_states,
@@ -99,7 +100,7 @@ def quiet_optuna() -> None:
 def load(setup: TuneSetup, worker: int) -> optuna.Study:
     """The study, with this worker's sampler and the pruner."""
     storage = open_storage(setup.storage)
-    if isinstance(storage, RDBStorage):
+    if isinstance(storage, RDBStorage) and fast_paths():
         storage = WorkerCachedStorage(storage)  # what load_study would wrap it in, and more
     return optuna.load_study(
         study_name=setup.name,
@@ -219,6 +220,8 @@ def tell(
     try:
         from optuna.study._tell import _tell_with_warning
     except ImportError:  # another Optuna: its public call
+        return study.tell(trial, value, state=state)
+    if not fast_paths():
         return study.tell(trial, value, state=state)
     told, values, _ = _tell_with_warning(
         study=study, trial=trial, value_or_values=value, state=state

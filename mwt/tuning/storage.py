@@ -22,11 +22,14 @@ adds it through the same Optuna interface.
 from __future__ import annotations
 
 import contextlib
+import copy
+import functools
 import hashlib
+import os
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Container, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,6 +37,7 @@ from typing import Any
 import optuna
 from optuna.exceptions import ExperimentalWarning
 from optuna.storages import JournalStorage, RDBStorage, RetryHeartbeatStaleTrialCallback
+from optuna.storages._cached_storage import _CachedStorage  # what load_study wraps RDBStorage in
 from optuna.storages._heartbeat import BaseHeartbeat  # the interface RDBStorage implements
 from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
@@ -251,6 +255,354 @@ def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
     finally:
         stop.set()
         thread.join()
+
+
+# -- fewer storage round trips per trial ---------------------------------------------
+#
+# Each Optuna storage call is a round trip: on RDBStorage (SQLAlchemy) about
+# 1 ms of CPU, most of it in the ORM's session around 4-6 SQL statements; on
+# the journal an appended line with an fsync (milliseconds of wall time on a
+# busy disk). A tuning trial of short runs makes dozens. The helpers below
+# make the same writes (rows or journal lines, with the same checks) in one
+# transaction or one append, and read the trial counts in one aggregate query;
+# they fall back to Optuna's public calls, one by one, on any other storage or
+# an Optuna version without the internals they use.
+
+
+#: The Optuna releases whose internals the fast paths were tested against
+#: (tests/test_tune_storage.py compares each with Optuna's public calls on real
+#: SQLite and journal storages). Any other release, or ``MWT_OPTUNA_FAST=0``,
+#: uses Optuna's public calls: slower, never wrong.
+TESTED_OPTUNA = ("5.1.",)
+
+
+def fast_paths() -> bool:
+    """Whether the storage shortcuts below may be used with this Optuna."""
+    if os.environ.get("MWT_OPTUNA_FAST", "1") == "0":
+        return False
+    return optuna.__version__.startswith(TESTED_OPTUNA)
+
+
+class WorkerCachedStorage(_CachedStorage):
+    """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
+    that also answers the first read of a trial it has just created, skips
+    the look for waiting trials when the worker has just counted none, and
+    records a heartbeat in one or two statements.
+
+    ``Study.ask`` creates a trial and reads it right back (``Trial.__init__``),
+    a round trip of 6 queries for what the insert returned: a running trial
+    with a number, a start time and nothing else, which no other worker
+    writes to before it has run for a grace period. Every later read of the
+    trial goes to the database, as in Optuna's cache.
+    """
+
+    def __init__(self, backend: RDBStorage) -> None:
+        super().__init__(backend)
+        self._fresh: int | None = None
+        self._none_waiting = False
+
+    def none_waiting(self) -> None:
+        """The caller has just counted no waiting trial, under the trial lock, and
+        asks for a trial now: that ask's look for a waiting one (which reads
+        them with all their rows) is skipped. It is the next ``get_all_trials``
+        call, the first that ``Study.ask`` makes; any call clears the mark.
+        Only lock holders make waiting trials during a study (the stale-trial
+        retries); one enqueued by hand meanwhile waits for the next ask."""
+        self._none_waiting = True
+
+    def get_all_trials(
+        self,
+        study_id: int,
+        deepcopy: bool = True,
+        states: Container[TrialState] | None = None,
+    ) -> list[FrozenTrial]:
+        if self._none_waiting and states is not None and tuple(states) == (TrialState.WAITING,):
+            self._none_waiting = False
+            return []
+        self._none_waiting = False
+        return super().get_all_trials(study_id, deepcopy=deepcopy, states=states)
+
+    def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
+        self._none_waiting = False
+        trial_id = super().create_new_trial(study_id, template_trial)
+        self._fresh = trial_id if template_trial is None else None
+        return trial_id
+
+    def record_heartbeat(self, trial_id: int) -> None:
+        """RDBStorage's heartbeat row (the database's time), with SQLAlchemy Core:
+        an update, or an insert for the trial's first beat (Optuna's ORM session
+        reads the row first)."""
+        from optuna.storages._rdb import models
+
+        backend = self._backend
+        beats = getattr(models, "TrialHeartbeatModel", None)
+        if beats is None or not hasattr(backend, "engine"):
+            return super().record_heartbeat(trial_id)
+        import sqlalchemy
+
+        now = sqlalchemy.func.current_timestamp()
+        with backend.engine.begin() as conn:
+            found = conn.execute(
+                sqlalchemy.update(beats).where(beats.trial_id == trial_id).values(heartbeat=now)
+            ).rowcount
+            if not found:
+                conn.execute(sqlalchemy.insert(beats).values(trial_id=trial_id, heartbeat=now))
+
+    def get_trial(self, trial_id: int) -> FrozenTrial:
+        if trial_id == self._fresh:
+            self._fresh = None
+            with self._lock:
+                study_id, number = self._trial_id_to_study_id_and_number[trial_id]
+                return copy.deepcopy(self._studies[study_id].trials[number])
+        return super().get_trial(trial_id)
+
+
+def rdb_backend(storage: Any) -> RDBStorage | None:
+    """The RDBStorage under ``storage`` (Optuna wraps it in a ``_CachedStorage``), if any."""
+    backend = getattr(storage, "_backend", storage)
+    return backend if isinstance(backend, RDBStorage) else None
+
+
+def trial_states(study: optuna.Study) -> dict[TrialState, int]:
+    """How many trials of ``study`` are in each state.
+
+    On an RDB storage one ``GROUP BY`` query (Optuna's ``get_trials`` reads
+    every unfinished trial with its parameters and attributes: 6 queries).
+    """
+    backend = rdb_backend(study._storage)
+    if backend is not None and hasattr(backend, "engine") and fast_paths():
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        query = (
+            sqlalchemy.select(models.TrialModel.state, sqlalchemy.func.count())
+            .where(models.TrialModel.study_id == study._study_id)
+            .group_by(models.TrialModel.state)
+        )
+        with backend.engine.connect() as conn:
+            return {TrialState[s.name]: int(n) for s, n in conn.execute(query)}
+    out: dict[TrialState, int] = {}
+    for t in study.get_trials(deepcopy=False):
+        out[t.state] = out.get(t.state, 0) + 1
+    return out
+
+
+#: (trial id, [(parameter, internal value, distribution)], user attributes) -> None
+Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any]], None]
+
+
+def _writer(storage: Any) -> Writer | None:
+    """The one-round-trip writer of a trial's rows on ``storage``, or None."""
+    if not fast_paths():
+        return None
+    if isinstance(storage, JournalStorage):
+        if all(hasattr(storage, a) for a in ("_thread_lock", "_backend", "_sync_with_backend")):
+            return functools.partial(_journal_write, storage)
+        return None
+    backend = rdb_backend(storage)
+    if (
+        isinstance(storage, _CachedStorage)
+        and backend is not None
+        and _rows_writable(backend)
+        and all(
+            hasattr(storage, a) for a in ("_lock", "_studies", "_trial_id_to_study_id_and_number")
+        )
+    ):
+        return functools.partial(_cached_rdb_write, storage, backend)
+    return None
+
+
+def set_user_attrs(trial: optuna.Trial, attrs: dict[str, Any]) -> None:
+    """``trial.set_user_attr(k, v)`` for each item, in one round trip."""
+    write = _writer(trial.storage)
+    if write is None:
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        return
+    write(trial._trial_id, [], attrs)
+    trial._cached_frozen_trial.user_attrs.update(attrs)  # what Trial.set_user_attr keeps
+
+
+class _ParamBuffer:
+    """Stands in for a trial's storage while its parameters are suggested: keeps
+    the parameter writes, passes every other call (reads too) to the storage."""
+
+    def __init__(self, storage: Any) -> None:
+        self._storage = storage
+        self.params: list[tuple[str, float, Any]] = []
+
+    def set_trial_param(self, trial_id: int, name: str, value: float, distribution: Any) -> None:
+        self.params.append((name, value, distribution))
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._storage, name)
+
+
+@contextlib.contextmanager
+def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None]:
+    """Write the parameters that ``trial.suggest_*`` calls in the block make, and
+    the user attributes ``attrs``, in one round trip at the end of the block.
+
+    ``Trial.suggest_*`` writes each parameter in a round trip of its own;
+    here the same rows (or journal lines) are written together, with the
+    checks Optuna makes (the trial is updatable, a parameter's distribution
+    is compatible with the study's). The samplers still read every stored
+    trial during the block: the trial being suggested has no parameter that
+    they could read before its first suggestion either way, and each
+    parameter is suggested once. If the block raises, nothing of it is
+    written but ``attrs``.
+    """
+    storage = trial.storage
+    write = _writer(storage)
+    if write is None:
+        yield
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        return
+    buffer = _ParamBuffer(storage)
+    trial.storage = buffer  # type: ignore[assignment]  # what Trial._suggest writes through
+    try:
+        yield
+    except BaseException:
+        trial.storage = storage
+        for k, v in attrs.items():
+            trial.set_user_attr(k, v)
+        raise
+    trial.storage = storage
+    write(trial._trial_id, buffer.params, attrs)
+    trial._cached_frozen_trial.user_attrs.update(attrs)
+
+
+def _journal_write(
+    storage: JournalStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+) -> None:
+    """The journal lines of ``set_trial_param`` and ``set_trial_user_attr``, in one
+    append (one lock, one fsync); replaying them makes Optuna's checks."""
+    from optuna.distributions import distribution_to_json
+    from optuna.storages.journal._storage import JournalOperation
+
+    worker = storage._replay_result.worker_id
+    logs: list[dict[str, Any]] = [
+        {
+            "op_code": JournalOperation.SET_TRIAL_PARAM,
+            "worker_id": worker,
+            "trial_id": trial_id,
+            "param_name": name,
+            "param_value_internal": value,
+            "distribution": distribution_to_json(dist),
+        }
+        for name, value, dist in params
+    ]
+    logs += [
+        {
+            "op_code": JournalOperation.SET_TRIAL_USER_ATTR,
+            "worker_id": worker,
+            "trial_id": trial_id,
+            "user_attr": {k: v},
+        }
+        for k, v in attrs.items()
+    ]
+    if not logs:
+        return
+    with storage._thread_lock:
+        storage._backend.append_logs(logs)
+        storage._sync_with_backend()
+
+
+def _cached_rdb_write(
+    storage: Any,
+    backend: RDBStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+) -> None:
+    """:func:`_write_rows` with the distributions ``_CachedStorage`` has checked."""
+    with storage._lock:
+        study_id, _ = storage._trial_id_to_study_id_and_number[trial_id]
+        known = storage._studies[study_id].param_distribution
+        _write_rows(backend, trial_id, params, attrs, known)
+        for name, _, dist in params:
+            known.setdefault(name, dist)
+
+
+def _rows_writable(backend: RDBStorage) -> bool:
+    """Whether this Optuna's RDBStorage has what :func:`_write_rows` uses."""
+    try:
+        from optuna.storages._rdb import models
+    except ImportError:
+        return False
+    tables = ("TrialModel", "TrialParamModel", "TrialUserAttributeModel")
+    return (
+        hasattr(backend, "engine")
+        and hasattr(backend, "check_trial_is_updatable")
+        and all(hasattr(models, m) for m in tables)
+    )
+
+
+def _write_rows(
+    backend: RDBStorage,
+    trial_id: int,
+    params: list[tuple[str, float, Any]],
+    attrs: dict[str, Any],
+    known: dict[str, Any],
+) -> None:
+    """Insert a trial's parameter rows and upsert its user attribute rows in one
+    transaction: the rows and checks of ``RDBStorage.set_trial_param`` and
+    ``set_trial_user_attr`` (the trial exists and is updatable; a parameter's
+    distribution is compatible with the study's earlier one, ``known`` holding
+    those already checked), in 3-5 statements instead of 4-6 per row."""
+    import json
+
+    import sqlalchemy
+    from optuna import distributions
+    from optuna.storages._rdb import models
+
+    trials, rows, user = models.TrialModel, models.TrialParamModel, models.TrialUserAttributeModel
+    with backend.engine.begin() as conn:
+        found = conn.execute(
+            sqlalchemy.select(trials.state, trials.study_id).where(trials.trial_id == trial_id)
+        ).one_or_none()
+        if found is None:
+            raise KeyError(f"No trial with trial_id {trial_id} exists.")
+        backend.check_trial_is_updatable(trial_id, TrialState[found.state.name])
+        new = []
+        for name, value, dist in params:
+            previous = known.get(name)
+            if previous is None:
+                stored = conn.execute(
+                    sqlalchemy.select(rows.distribution_json)
+                    .join(trials, rows.trial_id == trials.trial_id)
+                    .where(trials.study_id == found.study_id, rows.param_name == name)
+                    .limit(1)
+                ).scalar()
+                if stored is not None:
+                    previous = distributions.json_to_distribution(stored)
+            if previous is not None:
+                distributions.check_distribution_compatibility(previous, dist)
+            new.append(
+                {
+                    "trial_id": trial_id,
+                    "param_name": name,
+                    "param_value": value,
+                    "distribution_json": distributions.distribution_to_json(dist),
+                }
+            )
+        if new:
+            conn.execute(sqlalchemy.insert(rows), new)
+        if attrs:
+            conn.execute(
+                sqlalchemy.delete(user).where(user.trial_id == trial_id, user.key.in_(list(attrs)))
+            )
+            conn.execute(
+                sqlalchemy.insert(user),
+                [
+                    {"trial_id": trial_id, "key": k, "value_json": json.dumps(v)}
+                    for k, v in attrs.items()
+                ],
+            )
 
 
 def fail_stale_trials(study: optuna.Study) -> None:

@@ -25,17 +25,27 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import datetime
 from typing import Any
 
 import optuna
 from optuna.exceptions import ExperimentalWarning
+from optuna.storages import RDBStorage
 from optuna.trial import FrozenTrial, TrialState
 
 from mwt.solvers.cache import instance_cache
-from mwt.tuning.racing import Race, TrialError, worker_name
+from mwt.tuning.racing import Race, TrialError
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
-from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+from mwt.tuning.storage import (
+    TrialLock,
+    WorkerCachedStorage,
+    fail_stale_trials,
+    fast_paths,
+    heartbeat,
+    open_storage,
+    trial_states,
+)
 
 log = logging.getLogger(__name__)
 
@@ -65,13 +75,17 @@ class Counts:
 
 def counts(study: optuna.Study | list[FrozenTrial]) -> Counts:
     """The study's trials by state (``study``: the study, or its trials just read)."""
-    trials = study if isinstance(study, list) else study.get_trials(deepcopy=False)
-    state = [t.state for t in trials]
+    if isinstance(study, list):
+        n: dict[TrialState, int] = {}
+        for t in study:
+            n[t.state] = n.get(t.state, 0) + 1
+    else:
+        n = trial_states(study)
     return Counts(
-        finished=sum(s in FINISHED for s in state),
-        running=state.count(TrialState.RUNNING),
-        waiting=state.count(TrialState.WAITING),
-        failed=state.count(TrialState.FAIL),
+        finished=sum(n.get(s, 0) for s in FINISHED),
+        running=n.get(TrialState.RUNNING, 0),
+        waiting=n.get(TrialState.WAITING, 0),
+        failed=n.get(TrialState.FAIL, 0),
     )
 
 
@@ -85,9 +99,12 @@ def quiet_optuna() -> None:
 
 def load(setup: TuneSetup, worker: int) -> optuna.Study:
     """The study, with this worker's sampler and the pruner."""
+    storage = open_storage(setup.storage)
+    if isinstance(storage, RDBStorage) and fast_paths():
+        storage = WorkerCachedStorage(storage)  # what load_study would wrap it in, and more
     return optuna.load_study(
         study_name=setup.name,
-        storage=open_storage(setup.storage),
+        storage=storage,
         sampler=make_sampler(setup.sampler, setup.space, worker),
         pruner=make_pruner(setup.pruner),
     )
@@ -132,9 +149,15 @@ def run_worker(
     with instance_cache([setup.solver.name], setup.cache_size):
         while True:
             with lock.held():
-                fail_stale_trials(study)
                 c = counts(study)
-                trial = study.ask() if c.counted < setup.n_trials or c.waiting else None
+                if c.running:  # a stale trial is a running one: else there is nothing to fail
+                    fail_stale_trials(study)
+                    c = counts(study)
+                trial = None
+                if c.counted < setup.n_trials or c.waiting:
+                    if not c.waiting and isinstance(study._storage, WorkerCachedStorage):
+                        study._storage.none_waiting()  # this ask need not look for one
+                    trial = study.ask()
             if trial is None:
                 if c.running == 0:
                     break
@@ -166,7 +189,6 @@ def run_worker(
 def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTrial:
     """Race one trial under its heartbeat and tell its outcome."""
     storage = study._storage  # the storage the study was loaded with
-    trial.set_user_attr("worker", worker_name())
     value: float | None = None
     with heartbeat(storage, trial._trial_id):
         try:
@@ -180,7 +202,45 @@ def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTr
         except BaseException:  # Ctrl-C, SIGTERM, a bug: fail the trial, then stop
             study.tell(trial, state=TrialState.FAIL)
             raise
-    return study.tell(trial, value if state == TrialState.COMPLETE else None, state=state)
+    return tell(study, trial, value if state == TrialState.COMPLETE else None, state)
+
+
+def tell(
+    study: optuna.Study, trial: optuna.Trial, value: float | None, state: TrialState
+) -> FrozenTrial:
+    """``study.tell(trial, value, state=state)``, without its read-back of the trial.
+
+    ``Study.tell`` checks and stores the outcome (Optuna's ``_tell_with_warning``),
+    then reads the whole trial back from the storage to return it (6 queries on
+    an RDB storage). This returns the trial as this worker knows it instead: its
+    number, parameters, attributes and reports, and the state and values told
+    (the completion time is this process's clock). The worker only logs it and
+    shows it in the progress bar.
+    """
+    try:
+        from optuna.study._tell import _tell_with_warning
+    except ImportError:  # another Optuna: its public call
+        return study.tell(trial, value, state=state)
+    if not fast_paths():
+        return study.tell(trial, value, state=state)
+    told, values, _ = _tell_with_warning(
+        study=study, trial=trial, value_or_values=value, state=state
+    )
+    known = trial._cached_frozen_trial
+    return FrozenTrial(
+        number=trial.number,
+        state=told,
+        value=None,
+        values=values,
+        datetime_start=known.datetime_start,
+        datetime_complete=datetime.now(),
+        params=dict(trial.params),
+        distributions=dict(trial.distributions),
+        user_attrs=dict(trial.user_attrs),
+        system_attrs={},
+        intermediate_values=dict(known.intermediate_values),
+        trial_id=trial._trial_id,
+    )
 
 
 def main(argv: list[str] | None = None) -> int:

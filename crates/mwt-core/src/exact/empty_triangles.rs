@@ -7,7 +7,7 @@
 use super::diamond::box_meets_triangle;
 use super::graph::CandidateGraph;
 use super::kd_tree::KdTree;
-use crate::geometry::points::Point;
+use crate::geometry::points::{Edge, Point};
 use crate::geometry::predicates::orient;
 use crate::index::range_grid::RangeGrid;
 use rayon::prelude::*;
@@ -25,14 +25,29 @@ pub struct EmptyTriangles {
     items: Vec<u32>,
 }
 
+/// The empty triangles as found, before they are indexed by side
+/// ([`EmptyTriangles::scan`], then [`Scanned::index`]): the caller can free
+/// the candidate graph's rows in between (memory peak).
+pub struct Scanned {
+    slots: Vec<[u32; 3]>,
+    /// Candidate edges.
+    m: usize,
+}
+
 impl EmptyTriangles {
-    /// The triangles are listed in the order of their smallest-index edge
-    /// (the same order whatever the number of threads).
+    /// [`EmptyTriangles::scan`] and [`Scanned::index`] in one.
     pub fn build(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Self {
+        Self::scan(tree, g, grid).index()
+    }
+
+    /// The empty triangles, listed in the order of their smallest-index
+    /// edge (the same order whatever the number of threads).
+    pub fn scan(tree: &KdTree, g: &CandidateGraph, grid: &RangeGrid) -> Scanned {
         let pts = &tree.pts[..];
         const CHUNK: usize = 1024;
         let m = g.edges.len();
         let slot = |e: u32, u: usize| 2 * e + u32::from(u != g.edges[e as usize].a());
+        let cells = point_cells(grid, pts);
         let chunk = |c: usize, out: &mut Vec<[u32; 3]>| {
             for e_ab in c * CHUNK..((c + 1) * CHUNK).min(m) {
                 let e = g.edges[e_ab];
@@ -45,23 +60,20 @@ impl EmptyTriangles {
                 let mut ib = rb.partition_point(|&(c, _)| c as usize <= b);
                 while ia < ra.len() && ib < rb.len() {
                     let ((ca, e_ac), (cb, e_bc)) = (ra[ia], rb[ib]);
+                    // Advance past the smaller (both when equal) without a
+                    // branch on the comparison (it is data-dependent).
+                    ia += usize::from(ca <= cb);
+                    ib += usize::from(cb <= ca);
                     if ca != cb {
-                        if ca < cb {
-                            ia += 1;
-                        } else {
-                            ib += 1;
-                        }
                         continue;
                     }
-                    ia += 1;
-                    ib += 1;
                     let c = ca as usize;
                     let (tri, sd) = match orient(pts[a], pts[b], pts[c]) {
                         Ordering::Equal => continue,
                         Ordering::Greater => ([a, b, c], [e_ab, e_bc, e_ac]),
                         Ordering::Less => ([a, c, b], [e_ac, e_bc, e_ab]),
                     };
-                    if is_empty(tree, grid, tri) {
+                    if is_empty(tree, grid, &cells, tri) {
                         // The triangle is on the left of its ccw side tri[k] -> tri[k + 1].
                         out.push([
                             slot(sd[0], tri[0]),
@@ -94,12 +106,22 @@ impl EmptyTriangles {
             if slots.capacity() < slots.len() + add {
                 let done = (b1 * CHUNK).min(m);
                 let guess = (slots.len() + add) as f64 * m as f64 / done as f64 * 1.05;
-                slots.reserve((guess as usize).max(slots.len() + add) - slots.len());
+                let more = (guess as usize).max(slots.len() + add) - slots.len();
+                slots.reserve(more);
             }
             for part in parts {
                 slots.extend(part);
             }
         }
+        Scanned { slots, m }
+    }
+}
+
+impl Scanned {
+    /// The triangles indexed by side: the triangles on each side of each
+    /// edge, in the order of the list.
+    pub fn index(self) -> EmptyTriangles {
+        let Scanned { slots, m } = self;
         // Triangle lists per slot (counting sort).
         let mut start = vec![0u32; 2 * m + 1];
         for t in &slots {
@@ -124,7 +146,9 @@ impl EmptyTriangles {
             items,
         }
     }
+}
 
+impl EmptyTriangles {
     pub fn len(&self) -> usize {
         self.slots.len()
     }
@@ -142,22 +166,51 @@ impl EmptyTriangles {
         let s = 2 * e + side;
         &self.items[self.start[s] as usize..self.start[s + 1] as usize]
     }
-    /// The vertex of triangle `t` opposite its side `e`: the common end of
-    /// its two other sides.
+    /// The vertex of triangle `t` opposite its side `e`. The sides are
+    /// (v0 v1), (v1 v2), (v2 v0); if `e` is side k, the apex v(k+2) is the
+    /// first vertex of side k + 2, which its slot's bit names (0: the
+    /// edge's smaller end).
     #[inline]
     pub fn apex(&self, g: &CandidateGraph, t: usize, e: u32) -> u32 {
-        let sd = self.sides(t);
-        let k = sd.iter().position(|&s| s == e).expect("side of triangle");
-        let (u, v) = (
-            g.edges[sd[(k + 1) % 3] as usize],
-            g.edges[sd[(k + 2) % 3] as usize],
-        );
-        if u.0 == v.0 || u.0 == v.1 {
-            u.0
+        let sl = self.slots[t];
+        let k = sl
+            .iter()
+            .position(|&s| s >> 1 == e)
+            .expect("side of triangle");
+        let s = sl[(k + 2) % 3];
+        let Edge(a, b) = g.edges[(s >> 1) as usize];
+        if s & 1 == 0 {
+            a
         } else {
-            u.1
+            b
         }
     }
+}
+
+/// The grid cell (column, row) of every point, as the grid files it.
+fn point_cells(grid: &RangeGrid, pts: &[Point]) -> Vec<[u32; 2]> {
+    pts.par_iter()
+        .with_min_len(4096)
+        .map(|&p| [grid.ix(p.x) as u32, grid.iy(p.y) as u32])
+        .collect()
+}
+
+/// The cells [ax, bx, ay, by] (inclusive) that can hold a point of the
+/// triangle `tri`: the columns and rows from the smallest to the largest of
+/// its corners' (`cells`, [`point_cells`]). A point inside lies between
+/// the corners' smallest and largest x (and y), and the grid's column
+/// (row) of a coordinate never decreases as it grows (a subtraction, a
+/// division by a positive constant and a truncation, each monotone in
+/// floating point), so its cell is among these; no margin is needed.
+#[inline]
+fn triangle_cells(cells: &[[u32; 2]], tri: [usize; 3]) -> [usize; 4] {
+    let [p, q, r] = tri.map(|v| cells[v]);
+    [
+        p[0].min(q[0]).min(r[0]) as usize,
+        p[0].max(q[0]).max(r[0]) as usize,
+        p[1].min(q[1]).min(r[1]) as usize,
+        p[1].max(q[1]).max(r[1]) as usize,
+    ]
 }
 
 /// Does the ccw triangle `tri` contain no input point in its interior? Its
@@ -165,15 +218,14 @@ impl EmptyTriangles {
 /// are excluded, so only strict interiority matters. Exact. The points are
 /// those of the grid cells under its box, or, where those cells hold many
 /// points (clusters), of the tree nodes that meet the triangle.
-fn is_empty(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
-    let pts = &tree.pts;
-    let [a, b, c] = tri.map(|i| pts[i]);
-    let (lx, ly) = (a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y));
-    let (hx, hy) = (a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y));
-    if grid.count_in_box(lx, ly, hx, hy) > TREE_FROM {
+fn is_empty(tree: &KdTree, grid: &RangeGrid, cells: &[[u32; 2]], tri: [usize; 3]) -> bool {
+    let span = triangle_cells(cells, tri);
+    let [ax, bx, ay, by] = span;
+    let count: usize = (ay..=by).map(|iy| grid.row_items(iy, ax, bx).len()).sum();
+    if count > TREE_FROM {
         is_empty_in_tree(tree, tri)
     } else {
-        is_empty_in_grid(tree, grid, tri)
+        is_empty_in_cells(tree, grid, tri, span)
     }
 }
 
@@ -190,20 +242,26 @@ fn strictly_inside(pts: &[Point], tri: [usize; 3], k: usize) -> bool {
         && orient(c, a, p) == Ordering::Greater
 }
 
-/// [`is_empty`] over the grid cells under the triangle, row by row
-/// ([`RangeGrid::any_in_convex`]), with a floating-point filter in front of
-/// the exact orientation tests ([`InsideTest`]).
-fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3]) -> bool {
+/// [`is_empty`] over the grid cells under the triangle's box, with a
+/// floating-point filter in front of the exact orientation tests
+/// ([`InsideTest`]).
+#[cfg(test)]
+fn is_empty_in_grid(tree: &KdTree, grid: &RangeGrid, cells: &[[u32; 2]], tri: [usize; 3]) -> bool {
+    is_empty_in_cells(tree, grid, tri, triangle_cells(cells, tri))
+}
+
+/// [`is_empty_in_grid`] over the cells `span` = [ax, bx, ay, by] (inclusive)
+/// already computed: one slice of points per row of cells.
+#[inline]
+fn is_empty_in_cells(tree: &KdTree, grid: &RangeGrid, tri: [usize; 3], span: [usize; 4]) -> bool {
     let pts = &tree.pts;
     let test = InsideTest::new(pts, tri);
-    let [a, b, c] = test.v;
-    !grid.any_in_box(
-        a.x.min(b.x).min(c.x),
-        a.y.min(b.y).min(c.y),
-        a.x.max(b.x).max(c.x),
-        a.y.max(b.y).max(c.y),
-        |k| test.strictly_inside(pts, k as usize),
-    )
+    let [ax, bx, ay, by] = span;
+    (ay..=by).all(|iy| {
+        grid.row_items(iy, ax, bx)
+            .iter()
+            .all(|&k| !test.strictly_inside(pts, k as usize))
+    })
 }
 
 /// Strict interiority in one ccw triangle for many points: each
@@ -315,6 +373,7 @@ mod tests {
         }
         let tree = KdTree::new(&xy);
         let grid = RangeGrid::new(&tree.pts, 1.0);
+        let cells = point_cells(&grid, &tree.pts);
         let n = xy.len();
         let (mut crowded, mut empty) = (0, 0);
         for _ in 0..20_000 {
@@ -338,7 +397,7 @@ mod tests {
                 Ordering::Greater => [i, j, k],
                 Ordering::Less => [i, k, j],
             };
-            let g = is_empty_in_grid(&tree, &grid, tri);
+            let g = is_empty_in_grid(&tree, &grid, &cells, tri);
             assert_eq!(g, is_empty_in_tree(&tree, tri), "triangle {tri:?}");
             let [a, b, c] = tri.map(|v| tree.pts[v]);
             crowded += usize::from(

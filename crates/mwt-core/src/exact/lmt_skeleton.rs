@@ -54,11 +54,14 @@ pub fn lmt_skeleton(
     // Cached supporting pair (left triangle, right triangle) per edge, as
     // left << 32 | right; each edge's entry is written by its own check only.
     let support: Vec<AtomicU64> = (0..m).map(|_| AtomicU64::new(u64::MAX)).collect();
-    let tri_alive = |alive: &[bool], t: u32| -> bool {
-        tris.sides(t as usize).iter().all(|&s| alive[s as usize])
-    };
-    // Does the support `sp` (left << 32 | right) use triangle `t`?
-    let uses = |sp: u64, t: u32| sp == u64::MAX || (sp >> 32) as u32 == t || sp as u32 == t;
+    // Triangles with a dead side (set between rounds, when the side dies).
+    let tri_dead: Vec<AtomicBool> = (0..tris.len()).map(|_| AtomicBool::new(false)).collect();
+    let tri_alive = |t: u32| !tri_dead[t as usize].load(AtomicOrdering::Relaxed);
+    // Does the support `sp` (left << 32 | right) use triangle `t`? No
+    // support (u64::MAX: fixed edges, and edges not checked yet) uses none:
+    // no triangle id is u32::MAX.
+    assert!(tris.len() < u32::MAX as usize, "too many empty triangles");
+    let uses = |sp: u64, t: u32| (sp >> 32) as u32 == t || sp as u32 == t;
     let mut checks = 0usize;
     // Rounds: every queued edge is checked against the alive set at the
     // start of the round (in parallel), then the unsupported ones are
@@ -68,6 +71,7 @@ pub fn lmt_skeleton(
     // fixed point as the one-at-a-time worklist, whatever the thread count.
     let mut round: Vec<u32> = (0..m as u32).filter(|&e| !fixed[e as usize]).collect();
     while !round.is_empty() {
+        let mut tr = std::time::Instant::now();
         // The alive set changes only after the whole round.
         // Per edge of the round: 0 = cached support still alive, 1 = new
         // support found, 2 = none (eliminated).
@@ -79,10 +83,10 @@ pub fn lmt_skeleton(
                 queued[e].store(false, AtomicOrdering::Relaxed);
                 let sp = support[e].load(AtomicOrdering::Relaxed);
                 let (t1, t2) = ((sp >> 32) as u32, sp as u32);
-                if sp != u64::MAX && tri_alive(&alive, t1) && tri_alive(&alive, t2) {
+                if sp != u64::MAX && tri_alive(t1) && tri_alive(t2) {
                     return 0;
                 }
-                match find_support(pts, g, &tris, &alive, e, left) {
+                match find_support(pts, g, &tris, &tri_alive, e, left) {
                     Some((t1, t2)) => {
                         let v = u64::from(t1) << 32 | u64::from(t2);
                         support[e].store(v, AtomicOrdering::Relaxed);
@@ -92,6 +96,7 @@ pub fn lmt_skeleton(
                 }
             })
             .collect();
+        super::stage("round checks", &mut tr);
         let done = outcome.par_iter().filter(|&&o| o != 0).count();
         let dead: Vec<u32> = round
             .par_iter()
@@ -102,38 +107,67 @@ pub fn lmt_skeleton(
         checks += done;
         for &e in &dead {
             alive[e as usize] = false;
+            // A dead edge has no support (so no triangle's death queues it).
+            support[e as usize].store(u64::MAX, AtomicOrdering::Relaxed);
         }
-        // The other sides of the dead edges' triangles whose cached support
-        // uses that triangle, each queued once: every alive edge has a
-        // support after the first round, and it stays valid until one of
-        // its two triangles dies, i.e. until a side of one of them dies.
-        let alive = &alive;
-        let mut next: Vec<u32> = dead
-            .par_iter()
-            .with_min_len(256)
-            .fold(Vec::new, |mut acc, &e| {
-                for side in 0..2 {
-                    for &t in tris.on_side(e as usize, side) {
-                        for s in tris.sides(t as usize) {
-                            let su = s as usize;
-                            if alive[su]
-                                && !fixed[su]
-                                && uses(support[su].load(AtomicOrdering::Relaxed), t)
-                                && !queued[su].load(AtomicOrdering::Relaxed)
-                                && !queued[su].swap(true, AtomicOrdering::Relaxed)
-                            {
-                                acc.push(s);
-                            }
+        super::stage("round r-dead", &mut tr);
+        // The triangles of the dead edges die; the other sides of each
+        // triangle dying now (not before: those were handled when it died)
+        // whose cached support uses it are queued, each once (the flags
+        // are a set): every alive edge has a support after the first
+        // round, and it stays valid until one of its two triangles dies.
+        // Supports name alive edges only: the fixed edges have none, the
+        // dead ones lost theirs.
+        let notify = |e: u32, push: &mut dyn FnMut(u32)| {
+            for side in 0..2 {
+                for &t in tris.on_side(e as usize, side) {
+                    // (Two threads may both handle a triangle whose two
+                    // sides die together: they raise the same flags.)
+                    let flag = &tri_dead[t as usize];
+                    if flag.load(AtomicOrdering::Relaxed) {
+                        continue;
+                    }
+                    flag.store(true, AtomicOrdering::Relaxed);
+                    for s in tris.sides(t as usize) {
+                        let q = &queued[s as usize];
+                        if uses(support[s as usize].load(AtomicOrdering::Relaxed), t)
+                            && !q.load(AtomicOrdering::Relaxed)
+                            && !q.swap(true, AtomicOrdering::Relaxed)
+                        {
+                            push(s);
                         }
                     }
                 }
-                acc
-            })
-            .reduce(Vec::new, |mut a, b| {
-                a.extend(b);
-                a
-            });
-        next.par_sort_unstable();
+            }
+        };
+        // The next round in edge order: from the flags when many edges
+        // died (a scan of all flags is cheaper than a sort), else collected
+        // and sorted.
+        let next: Vec<u32> = if dead.len() * 16 > m / 8 {
+            dead.par_iter()
+                .with_min_len(256)
+                .for_each(|&e| notify(e, &mut |_| {}));
+            (0..m as u32)
+                .into_par_iter()
+                .with_min_len(4096)
+                .filter(|&e| queued[e as usize].load(AtomicOrdering::Relaxed))
+                .collect()
+        } else {
+            let mut next: Vec<u32> = dead
+                .par_iter()
+                .with_min_len(256)
+                .fold(Vec::new, |mut acc, &e| {
+                    notify(e, &mut |s| acc.push(s));
+                    acc
+                })
+                .reduce(Vec::new, |mut a, b| {
+                    a.extend(b);
+                    a
+                });
+            next.par_sort_unstable();
+            next
+        };
+        super::stage("round rest", &mut tr);
         if std::env::var_os("MWT_STAGES").is_some() {
             eprintln!(
                 "round {} done {} dead {} next {}",
@@ -145,8 +179,13 @@ pub fn lmt_skeleton(
         }
         round = next;
     }
-    drop((tris, queued, support));
-    let certain = uncrossed(pts, &g.edges, &alive, grid);
+    let mut ts = std::time::Instant::now();
+    drop((tris, queued, support, tri_dead));
+    super::stage("lmt drop", &mut ts);
+    // Candidate edges pass through no input point, so two of them that
+    // share an end cannot overlap: such pairs need no test.
+    let certain = uncrossed_in(pts, &g.edges, &alive, grid, None, true);
+    super::stage("lmt crossing", &mut ts);
     Skeleton {
         alive,
         certain,
@@ -160,28 +199,25 @@ fn find_support(
     pts: &[Point],
     g: &CandidateGraph,
     tris: &EmptyTriangles,
-    alive: &[bool],
+    tri_alive: &impl Fn(u32) -> bool,
     e: usize,
     left: &mut Vec<(u32, Point)>,
 ) -> Option<(u32, u32)> {
     let Edge(a, b) = g.edges[e];
     let (pa, pb) = (pts[a as usize], pts[b as usize]);
     let d_ab = pa.dist2(pb);
-    let ok = |t: u32| tris.sides(t as usize).iter().all(|&s| alive[s as usize]);
     // Alive left triangles with their apexes.
     left.clear();
-    left.extend(
-        tris.on_side(e, 0)
-            .iter()
-            .copied()
-            .filter(|&t| ok(t))
-            .map(|t| (t, pts[tris.apex(g, t as usize, e as u32) as usize])),
-    );
+    for &t in tris.on_side(e, 0) {
+        if tri_alive(t) {
+            left.push((t, pts[tris.apex(g, t as usize, e as u32) as usize]));
+        }
+    }
     if left.is_empty() {
         return None;
     }
     for &t2 in tris.on_side(e, 1) {
-        if !ok(t2) {
+        if !tri_alive(t2) {
             continue;
         }
         let s = pts[tris.apex(g, t2 as usize, e as u32) as usize];
@@ -275,21 +311,27 @@ impl Levels {
 /// than [`GRADED_FROM`] cells per segment on average (long segments, as
 /// between clusters); otherwise (uniform points) one level is faster.
 pub fn uncrossed(pts: &[Point], edges: &[Edge], alive: &[bool], grid: &RangeGrid) -> Vec<bool> {
-    uncrossed_in(pts, edges, alive, grid, None)
+    uncrossed_in(pts, edges, alive, grid, None, false)
 }
 
 /// Mean base-grid cells per segment above which [`uncrossed`] grades.
 const GRADED_FROM: u64 = 16;
 
 /// [`uncrossed`], with the choice of levels forced by `graded` if given.
+/// With `through_free` (the caller's promise: no edge passes through an
+/// input point, as for candidate edges), two edges that share an end are
+/// not tested: they could only meet by overlapping along a line, and then
+/// the longer one would pass through the far end of the shorter.
 fn uncrossed_in(
     pts: &[Point],
     edges: &[Edge],
     alive: &[bool],
     grid: &RangeGrid,
     graded: Option<bool>,
+    through_free: bool,
 ) -> Vec<bool> {
     let m = edges.len();
+    let mut tu = std::time::Instant::now();
     // Alive edges, compacted: index k <-> edge ids[k].
     let ids: Vec<u32> = (0..m as u32)
         .into_par_iter()
@@ -325,7 +367,13 @@ fn uncrossed_in(
     for sg in &segs {
         used[sg.level as usize] = true;
     }
+    super::stage("x segs", &mut tu);
+    assert!(
+        segs.len() <= SEGMENT as usize,
+        "crossing test: more than 2^30 segments"
+    );
     let (start, items) = cell_lists(&levels, &segs);
+    super::stage("x lists", &mut tu);
     // Each cell list is increasing in k. Pairs in parallel over k; a
     // crossing marks both (the marks are a set: deterministic).
     let crossed: Vec<AtomicBool> = (0..ids.len()).map(|_| AtomicBool::new(false)).collect();
@@ -344,16 +392,23 @@ fn uncrossed_in(
                         let c = levels.first[l] + iy as usize * levels.nx[l] + ix as usize;
                         let cell = &items[start[c] as usize..start[c + 1] as usize];
                         let from = if shift == 0 {
-                            cell.partition_point(|&j| j as usize <= k)
+                            cell.partition_point(|&j| (j & SEGMENT) as usize <= k)
                         } else {
                             0
                         };
-                        for &j in &cell[from..] {
-                            let sj = &segs[j as usize];
-                            let s = sj.rect;
-                            if ix != r[0].max(s[0]) || iy != r[2].max(s[2]) {
+                        // The pair is tested in the lowest cell common to
+                        // both rectangles: (max of the first columns, max
+                        // of the first rows), i.e. this cell is the first
+                        // column of one of them and the first row of one.
+                        let (col_k, row_k) = (ix == r[0], iy == r[2]);
+                        for &item in &cell[from..] {
+                            if !((col_k || item & FIRST_COLUMN != 0)
+                                && (row_k || item & FIRST_ROW != 0))
+                            {
                                 continue; // tested in another cell
                             }
+                            let j = item & SEGMENT;
+                            let sj = &segs[j as usize];
                             let (u, v) = (sj.p, sj.q);
                             if hx < u.x.min(v.x)
                                 || u.x.max(v.x) < lx
@@ -361,6 +416,13 @@ fn uncrossed_in(
                                 || u.y.max(v.y) < ly
                             {
                                 continue; // disjoint boxes: disjoint segments
+                            }
+                            let shared = sk.ends[0] == sj.ends[0]
+                                || sk.ends[0] == sj.ends[1]
+                                || sk.ends[1] == sj.ends[0]
+                                || sk.ends[1] == sj.ends[1];
+                            if through_free && shared {
+                                continue;
                             }
                             if segments_conflict(
                                 (sk.ends[0] as usize, p),
@@ -376,6 +438,7 @@ fn uncrossed_in(
                 }
             }
         });
+    super::stage("x pairs", &mut tu);
     drop(segs);
     let mut certain = vec![false; m];
     for (k, &e) in ids.iter().enumerate() {
@@ -384,27 +447,39 @@ fn uncrossed_in(
     certain
 }
 
+/// Flag of a cell-list item: the cell is in the first column of the
+/// segment's cell rectangle (at its level).
+const FIRST_COLUMN: u32 = 1 << 31;
+/// Flag of a cell-list item: the cell is in the first row of its rectangle.
+const FIRST_ROW: u32 = 1 << 30;
+/// The segment index of a cell-list item.
+const SEGMENT: u32 = FIRST_ROW - 1;
+
 /// The segments of each cell of every level (compressed rows `start`,
-/// `items`), each list increasing. Built in parallel over bands of cells:
+/// `items`: segment index | [`FIRST_COLUMN`] | [`FIRST_ROW`]), each list
+/// increasing in the segment index. Built in parallel over bands of cells:
 /// each band counts and fills only its own cells, scanning all segments in
 /// order (a segment's cells in one row of its level are consecutive).
 fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
     let nc = levels.cells();
     let bands = rayon::current_num_threads().clamp(1, nc.max(1));
     let band = nc.div_ceil(bands).max(1);
-    // Calls f(first, last) for the runs of cells (global indices, inclusive)
-    // of segment `sg` within [lo, hi).
-    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize)| {
+    // Calls f(first, last, flags) for the runs of cells (global indices,
+    // half open) of segment `sg` within [lo, hi); `flags` are the item's
+    // flag bits in the run's first cell (the others have no FIRST_COLUMN).
+    let runs = |sg: &Segment, lo: usize, hi: usize, f: &mut dyn FnMut(usize, usize, u32)| {
         let l = sg.level as usize;
         let r = sg.rect;
         for iy in r[2] as usize..=r[3] as usize {
             let row = levels.first[l] + iy * levels.nx[l];
-            let (a, b) = (
-                (row + r[0] as usize).max(lo),
-                (row + r[1] as usize + 1).min(hi),
-            );
+            let first = row + r[0] as usize;
+            let (a, b) = (first.max(lo), (row + r[1] as usize + 1).min(hi));
             if a < b {
-                f(a, b);
+                let mut flags = if iy == r[2] as usize { FIRST_ROW } else { 0 };
+                if a == first {
+                    flags |= FIRST_COLUMN;
+                }
+                f(a, b, flags);
             }
         }
     };
@@ -416,7 +491,7 @@ fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
             let lo = b * band;
             let hi = lo + cnt.len();
             for sg in segs {
-                runs(sg, lo, hi, &mut |a, z| {
+                runs(sg, lo, hi, &mut |a, z, _| {
                     for c in &mut cnt[a - lo..z - lo] {
                         *c += 1;
                     }
@@ -444,9 +519,12 @@ fn cell_lists(levels: &Levels, segs: &[Segment]) -> (Vec<u32>, Vec<u32>) {
             let base = start[lo];
             let mut fill: Vec<u32> = start[lo..hi].iter().map(|&s| s - base).collect();
             for (k, sg) in segs.iter().enumerate() {
-                runs(sg, lo, hi, &mut |a, z| {
-                    for f in &mut fill[a - lo..z - lo] {
-                        part[*f as usize] = k as u32;
+                runs(sg, lo, hi, &mut |a, z, flags| {
+                    let (first, rest) = fill[a - lo..z - lo].split_first_mut().expect("a < z");
+                    part[*first as usize] = k as u32 | flags;
+                    *first += 1;
+                    for f in rest {
+                        part[*f as usize] = k as u32 | (flags & FIRST_ROW);
                         *f += 1;
                     }
                 });
@@ -472,14 +550,16 @@ fn cell_rect(pts: &[Point], grid: &RangeGrid, e: &Edge) -> [u32; 4] {
 mod tests {
     use super::*;
     use crate::geometry::points::PointSet;
-    use crate::geometry::predicates::edges_conflict;
+    use crate::geometry::predicates::{edges_conflict, point_in_segment_interior};
     use crate::test_support::{lattice, uniform};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
     /// The segment grid finds exactly the alive edges that no other alive
     /// edge crosses or touches (against all pairs), for 1 to 3 threads (the
-    /// cell lists are built in bands of grid rows, one per thread).
+    /// cell lists are built in bands of grid rows, one per thread). Also
+    /// without the tests of edges that share an end (`through_free`) where
+    /// no edge passes through a point.
     #[test]
     fn uncrossed_equals_all_pairs_for_any_thread_count() {
         // Two tight clusters far apart: long edges between them (levels).
@@ -504,6 +584,14 @@ mod tests {
                 .filter(|_| rng.random::<f64>() < 0.15)
                 .collect();
             let alive: Vec<bool> = edges.iter().map(|_| rng.random::<f64>() < 0.5).collect();
+            let through_free = edges.iter().all(|e| {
+                (0..pts.len()).all(|k| !point_in_segment_interior(pts[e.a()], pts[e.b()], pts[k]))
+            });
+            assert_eq!(
+                through_free,
+                seed != 2,
+                "only the lattice has collinear points"
+            );
             let meets = |e: Edge, f: Edge| edges_conflict(pts, e, f);
             let expected: Vec<bool> = (0..edges.len())
                 .map(|i| {
@@ -522,10 +610,40 @@ mod tests {
                     .build()
                     .unwrap();
                 for graded in [None, Some(false), Some(true)] {
-                    let got = pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded));
+                    let got =
+                        pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded, false));
                     assert_eq!(got, expected, "{threads} threads, graded {graded:?}");
+                    let fast =
+                        pool.install(|| uncrossed_in(pts, &edges, &alive, &grid, graded, true));
+                    if through_free {
+                        assert_eq!(fast, expected, "{threads} threads, graded {graded:?}");
+                    }
                 }
             }
         }
+    }
+
+    /// `through_free` is a promise: two edges that share an end and overlap
+    /// (one through the other's far end) are found without it, missed with
+    /// it (so the candidate property it relies on matters).
+    #[test]
+    fn overlapping_edges_with_a_shared_end_need_the_full_test() {
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(2.0, 0.0),
+            Point::new(1.0, 1.0),
+        ];
+        let edges = [Edge(0, 1), Edge(0, 2), Edge(1, 3)];
+        let alive = [true; 3];
+        let grid = RangeGrid::new(&pts, 1.0);
+        let full = uncrossed_in(&pts, &edges, &alive, &grid, None, false);
+        assert_eq!(full, [false, false, false]);
+        let fast = uncrossed_in(&pts, &edges, &alive, &grid, None, true);
+        assert_eq!(
+            fast,
+            [true, false, false],
+            "edge 0 meets only edge 1, at their shared end"
+        );
     }
 }

@@ -145,6 +145,14 @@ impl RangeGrid {
         false
     }
 
+    /// The points of cells ax..=bx of row iy, in one slice (the cells of a
+    /// row are contiguous).
+    #[inline]
+    pub fn row_items(&self, iy: usize, ax: usize, bx: usize) -> &[u32] {
+        let r = iy * self.nx;
+        &self.items[self.start[r + ax] as usize..self.start[r + bx + 1] as usize]
+    }
+
     /// The number of points that [`RangeGrid::for_each_in_box`] would visit
     /// (O(rows): the cells of a row are contiguous).
     #[inline]

@@ -20,8 +20,10 @@ from tune_helpers import TINY, compose_tune, load_study, states, tune_cli
 
 from mwt.tuning.task import run_tuning
 
-#: trials of ~0.3 s (4 runs), so that two workers overlap
-PARALLEL = [*TINY, "budget.cycles=40", "budget.ants=10", "n_workers=2"]
+#: trials of ~0.6 s (4 runs of 2,000 cycles on LD40), so that two workers overlap:
+#: with trials of 40-80 ms (40 cycles) a worker that started 0.1 s earlier could
+#: take all 8 trials (seen once in CI, 2026-12-16)
+PARALLEL = [*TINY, "budget.cycles=2000", "budget.ants=10", "n_workers=2"]
 
 
 def _check_exact(study, n):

@@ -341,6 +341,7 @@ const TREE_FROM: usize = 48;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::{square_cluster, uniform_box};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -352,19 +353,9 @@ mod tests {
         let mut xy = Vec::new();
         for _ in 0..4 {
             let (cx, cy) = (rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0);
-            for _ in 0..500 {
-                xy.push(Point::new(
-                    cx + rng.random::<f64>() * 5.0,
-                    cy + rng.random::<f64>() * 5.0,
-                ));
-            }
+            xy.extend(square_cluster(&mut rng, 500, cx, cy, 5.0));
         }
-        for _ in 0..200 {
-            xy.push(Point::new(
-                rng.random::<f64>() * 1000.0,
-                rng.random::<f64>() * 1000.0,
-            ));
-        }
+        xy.extend(uniform_box(&mut rng, 200, 1000.0, 1000.0));
         // Integer points too: many collinear triples and points on sides.
         for x in 0..20 {
             for y in 0..20 {

@@ -6,7 +6,7 @@ use super::near::bucket_window;
 use super::pair_test::{clearly_in_left_triangle, PairTest};
 use super::*;
 use crate::geometry::predicates::point_in_segment_interior;
-use crate::test_support::uniform;
+use crate::test_support::{grid, square_cluster, uniform, uniform_box};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -108,28 +108,11 @@ pub(super) fn check_complete(
 fn sides_called_complete_hold_every_point_seen() {
     let mut rng = Pcg64::seed_from_u64(5);
     let mut sets = vec![uniform(600, 2)];
-    sets.push(
-        PointSet::new(
-            (0..600)
-                .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 12.0))
-                .collect(),
-        )
-        .unwrap(),
-    );
-    let mut pts: Vec<Point> = (0..300)
-        .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0))
-        .collect();
-    for _ in 0..300 {
-        pts.push(Point::new(
-            500.0 + rng.random::<f64>() * 5.0,
-            500.0 + rng.random::<f64>() * 5.0,
-        ));
-    }
+    sets.push(PointSet::new(uniform_box(&mut rng, 600, 1000.0, 12.0)).unwrap());
+    let mut pts = uniform_box(&mut rng, 300, 1000.0, 1000.0);
+    pts.extend(square_cluster(&mut rng, 300, 500.0, 500.0, 5.0));
     sets.push(PointSet::new(pts).unwrap());
-    let lattice = (0..30)
-        .flat_map(|x| (0..20).map(move |y| Point::new(x as f64, y as f64)))
-        .collect();
-    sets.push(PointSet::new(lattice).unwrap());
+    sets.push(PointSet::new(grid(30, 20)).unwrap());
     CHECK_COMPLETE.with(|c| c.set(true));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -249,13 +232,7 @@ fn matches_brute_force_uniform() {
 #[test]
 fn matches_brute_force_grid_and_clusters() {
     let mut rng = Pcg64::seed_from_u64(7);
-    let mut pts = Vec::new();
-    for x in 0..12 {
-        for y in 0..9 {
-            pts.push(Point::new(x as f64, y as f64));
-        }
-    }
-    let ps = PointSet::new(pts).unwrap();
+    let ps = PointSet::new(grid(12, 9)).unwrap();
     let c = diamond_candidates(&ps);
     same(&c, &brute(&ps));
     // No edge passes through a point on the grid.
@@ -269,12 +246,7 @@ fn matches_brute_force_grid_and_clusters() {
     let mut pts = Vec::new();
     for c in 0..4 {
         let (cx, cy) = (rng.random::<f64>() * 1e4, rng.random::<f64>() * 1e4);
-        for _ in 0..60 {
-            pts.push(Point::new(
-                cx + rng.random::<f64>() * 10.0,
-                cy + rng.random::<f64>() * 10.0 + c as f64,
-            ));
-        }
+        pts.extend(square_cluster(&mut rng, 60, cx, cy + c as f64, 10.0));
     }
     let ps = PointSet::new(pts).unwrap();
     same(&diamond_candidates(&ps), &brute(&ps));
@@ -287,20 +259,10 @@ fn matches_brute_force_grid_and_clusters() {
 #[test]
 fn matches_brute_force_strip_and_cluster_in_background() {
     let mut rng = Pcg64::seed_from_u64(21);
-    let strip: Vec<Point> = (0..400)
-        .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 15.0))
-        .collect();
-    let ps = PointSet::new(strip).unwrap();
+    let ps = PointSet::new(uniform_box(&mut rng, 400, 1000.0, 15.0)).unwrap();
     same(&diamond_candidates(&ps), &brute(&ps));
-    let mut pts: Vec<Point> = (0..150)
-        .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1000.0))
-        .collect();
-    for _ in 0..250 {
-        pts.push(Point::new(
-            400.0 + rng.random::<f64>() * 8.0,
-            600.0 + rng.random::<f64>() * 8.0,
-        ));
-    }
+    let mut pts = uniform_box(&mut rng, 150, 1000.0, 1000.0);
+    pts.extend(square_cluster(&mut rng, 250, 400.0, 600.0, 8.0));
     let ps = PointSet::new(pts).unwrap();
     same(&diamond_candidates(&ps), &brute(&ps));
 }

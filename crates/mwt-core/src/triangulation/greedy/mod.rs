@@ -512,13 +512,7 @@ mod tests {
             let ps = uniform(3 + seed as usize * 3, seed);
             assert_eq!(greedy(&ps), greedy_bruteforce(&ps), "seed {seed}");
         }
-        let mut xy = Vec::new();
-        for i in 0..6 {
-            for j in 0..5 {
-                xy.push(Point::new(i as f64, j as f64));
-            }
-        }
-        let ps = PointSet::new(xy).unwrap();
+        let ps = PointSet::new(crate::test_support::grid(6, 5)).unwrap();
         let gt = greedy(&ps);
         assert_eq!(gt, greedy_bruteforce(&ps));
         assert!(validate(&ps, &gt).valid);

@@ -30,3 +30,17 @@ def as_edges(edges: Any) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise ValueError(f"edges must have shape (m, 2), got {arr.shape}")
     return arr
+
+
+def as_edge_indices(edges: Any) -> np.ndarray:
+    """:func:`as_edges`, except that an ``int32[m, 2]`` array (what the solvers
+    return) is kept as it is: the core's validator reads both, and a run's
+    validation then needs no copy."""
+    if (
+        isinstance(edges, np.ndarray)
+        and edges.dtype == np.int32
+        and edges.ndim == 2
+        and edges.shape[1] == 2
+    ):
+        return edges
+    return as_edges(edges)

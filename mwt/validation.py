@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mwt import _core
-from mwt.arrays import as_edges, as_points
+from mwt.arrays import as_edge_indices, as_points
 
 
 @dataclass(frozen=True)
@@ -28,9 +28,19 @@ def validate(points: np.ndarray, edges: np.ndarray) -> ValidationReport:
     overlapping, no edge through a third point, edge count 3n-3-h, every
     bounded face a triangle, triangle areas summing to the hull area.
     """
-    pts = as_points(points)
-    es = as_edges(edges)
-    rep = _core.validate(pts, es)
+    return _report(_core.validate(as_points(points), as_edge_indices(edges)))
+
+
+def validate_weighed(
+    points: np.ndarray, edges: np.ndarray, weight: str
+) -> tuple[ValidationReport, float]:
+    """:func:`validate`, and the total weight of ``edges`` under ``weight``
+    (``_core.total_weight``'s value), in one call: what every run needs."""
+    rep = _core.validate(as_points(points), as_edge_indices(edges), weight)
+    return _report(rep), float(rep["total_weight"])
+
+
+def _report(rep: dict) -> ValidationReport:
     return ValidationReport(
         valid=bool(rep["valid"]),
         n_points=int(rep["n_points"]),

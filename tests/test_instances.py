@@ -566,3 +566,18 @@ def test_collinear_filter_is_off_above_the_auto_limit_unless_asked():
     small = uniform(50, 1, general_position=False)
     assert small.metadata["params"]["general_position"] is False
     assert uniform(50, 1).metadata["params"]["general_position"] is True
+
+
+def test_instance_points_are_its_own_and_hashed_once() -> None:
+    from mwt.instances.base import Instance, points_sha256
+
+    base = np.random.default_rng(5).uniform(0, 1, (20, 2))
+    inst = Instance("v", base[:10])  # a view: the instance keeps a copy
+    sha = inst.sha256
+    base[0] = 99.0  # the caller's array stays writable and can change
+    assert inst.sha256 == sha == points_sha256(inst.points) != points_sha256(base[:10])
+    assert not inst.points.flags.writeable
+    with pytest.raises(ValueError):
+        inst.points[0, 0] = 1.0
+    again = Instance("w", inst.points)  # an instance's own array is shared, not copied
+    assert again.points is inst.points and again.sha256 == sha

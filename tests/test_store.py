@@ -281,3 +281,80 @@ def test_experiment_name_must_be_a_folder_name(tmp_path):
     for bad in ["", "a/b", ".hidden"]:
         with pytest.raises(ValueError, match="plain folder name"):
             RunStore.for_experiment(bad, tmp_path)
+
+
+def _stdlib_dumps(rec: dict) -> bytes:
+    """The record's text as the standard library writes it (what mwt wrote before orjson)."""
+    from mwt.store.files import _json_default
+
+    return json.dumps(rec, separators=(",", ":"), default=_json_default).encode()
+
+
+def test_non_finite_floats_read_back_as_written(tmp_path):
+    # orjson would write NaN and infinities as null: such records go to the
+    # standard library, which writes NaN, Infinity (read back as they were).
+    store = RunStore(tmp_path / "e")
+    k = run_key(**KEY_ARGS)
+    nan_like = {
+        "best_weight": float("nan"),
+        "info": {"gap": float("inf"), "lower": -float("inf")},
+        "params": {"rho": 0.1, "x": [1.0, np.float32("nan")]},
+    }
+    for field, value in nan_like.items():
+        path = store.write(_record(k, **{field: value}))
+        assert path.read_bytes() == _stdlib_dumps(_record(k, **{field: value}))
+        back = store.read(path)
+        assert json.dumps(back[field]) == json.dumps(value, default=float)  # NaN is NaN
+    back = store.read(store.write(_record(k, best_weight=float("nan"))))
+    assert np.isnan(back["best_weight"])
+
+
+def test_records_read_back_the_same_with_either_writer():
+    from mwt.store.files import _plain, dumps, dumps_bytes, loads
+
+    rec = _record(
+        "k" * 64,
+        best_weight=1e16 / 3,
+        seed=2**64 - 1,
+        instance_id='LD40-1 \u00e9\u4e2d "q" \\ \n',
+        trace={"best": np.array([1.5, np.nan, np.inf]), "iteration": np.arange(3)},
+        edges=np.array([[0, 1], [1, 2]], np.int32),
+        info={"n": np.int64(7), "f": np.float64(0.1), "t": (1, 2), "b": np.bool_(True)},
+    )
+    assert _plain(rec)  # NaN inside an array is bytes: no fallback needed
+    fast = dumps_bytes(rec)
+    assert fast != _stdlib_dumps(rec)  # orjson wrote it (UTF-8, not \u escapes)
+    a, b = loads(fast.decode()), loads(_stdlib_dumps(rec).decode())
+    for d in (a, b):
+        d["trace"] = {k: v.tobytes() for k, v in d["trace"].items()}
+        d["edges"] = d["edges"].tobytes()
+    assert a == b and type(a["info"]["n"]) is int and a["seed"] == 2**64 - 1
+    assert dumps(rec) == fast.decode()
+    # What orjson would write otherwise goes to the standard library.
+    import enum
+
+    class Colour(enum.Enum):
+        RED = 1
+
+    for odd in (2**64, {1: "int key"}, Colour.RED, {"s"}, 1j, float("-inf")):
+        other = {**rec, "info": {"odd": odd}}
+        assert dumps_bytes(other) == _stdlib_dumps(other), odd
+
+
+def test_setting_keys_are_run_keys():
+    from mwt.store.records import _SEED_SLOT, _SHA_SLOT, setting_keys
+
+    settings = [
+        {"rho": 0.1},
+        {},
+        {"name": 'caf\u00e9 "x" \\', "n": None, "l": [1, 2.5e-7], "d": {"b": 1, "a": True}},
+        {"trap": _SHA_SLOT, "trap2": _SEED_SLOT},  # a value spelled like a slot: the fallback
+    ]
+    for params in settings:
+        for solver, weight in (("aco", "euclidean"), ("greedy", "squared")):
+            key = setting_keys(solver=solver, params=params, weight=weight)
+            for sha in ("ab" * 32, "0" * 64):
+                for seed in (0, 3, None, 2**63):
+                    args = dict(instance_sha256=sha, solver=solver, params=params, weight=weight)
+                    assert key(sha, seed) == run_key(**args, seed=seed)
+    assert setting_keys(solver="aco", params={"rho": 0.1}, weight="squared")("ab" * 32, 3) == KEY_V1

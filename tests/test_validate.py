@@ -162,3 +162,57 @@ def test_rejects_edge_through_point_on_grid() -> None:
     rep = validate(pts, np.array(kept))
     assert not rep.valid
     assert "passes through point 4" in _problems(rep)
+
+
+def _outcome(pts: np.ndarray, edges: np.ndarray, weight: str | None) -> tuple:
+    """What the core's validator says of ``edges`` (its dict, or its error)."""
+    try:
+        return ("ok", _core.validate(pts, edges, weight))
+    except ValueError as e:
+        return ("error", str(e))
+
+
+def test_int32_and_int64_edges_validate_the_same() -> None:
+    # The solvers' int32 edges go to the validator uncopied: each case, valid
+    # or not, must come out exactly as with int64 edges (weight included).
+    pts = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [1.0, 0.5]])
+    good = _core.delaunay(pts).astype(np.int64)
+    cases = {
+        "valid": good,
+        "missing edge": good[1:],
+        "duplicate": np.vstack([good, good[:1]]),
+        "crossing": np.vstack([good, [[0, 2], [1, 3]]]),
+        "out of range": np.vstack([good, [[0, 5]]]),
+        "negative": np.vstack([good, [[-1, 2]]]),
+        "self loop": np.vstack([good, [[3, 3]]]),
+        "empty": np.zeros((0, 2), np.int64),
+    }
+    seen = set()
+    for name, e64 in cases.items():
+        e32 = e64.astype(np.int32)
+        for weight in (None, "euclidean", "squared"):
+            out32, out64 = _outcome(pts, e32, weight), _outcome(pts, e64, weight)
+            assert out32 == out64, name
+            if out64[0] == "ok" and weight is not None:
+                total = _core.total_weight(pts, e64, weight)
+                assert out64[1]["total_weight"] == total == _core.total_weight(pts, e32, weight)
+            if weight is None:
+                assert out64[0] == "error" or "total_weight" not in out64[1]
+        seen.add(out64[0] if out64[0] == "error" else out64[1]["valid"])
+    assert seen == {True, False, "error"}  # the cases cover all three outcomes
+    assert validate(pts, good.astype(np.int32)) == validate(pts, good)
+    with pytest.raises(ValueError, match="manhattan"):
+        _core.validate(pts, good, "manhattan")
+
+
+def test_validate_weighed_is_validate_and_total_weight() -> None:
+    from mwt.validation import validate_weighed
+
+    pts = np.random.default_rng(3).uniform(0, 100, (40, 2))
+    edges = _core.delaunay(pts)
+    for weight in ("euclidean", "squared"):
+        rep, total = validate_weighed(pts, edges, weight)
+        assert rep == validate(pts, edges) and rep.valid
+        assert total == _core.total_weight(pts, edges.astype(np.int64), weight)
+    rep, _ = validate_weighed(pts, edges[1:].tolist(), "euclidean")  # a list, not an array
+    assert not rep.valid and rep == validate(pts, edges[1:])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from dataclasses import dataclass, field
 from typing import Any
@@ -35,6 +36,8 @@ class Instance:
             raise ValueError(
                 f"instance {self.id!r}: points must have shape (n, 2), got {pts.shape}"
             )
+        if pts.base is not None:  # a view: its base may stay writable, so keep a copy
+            pts = pts.copy()
         pts.setflags(write=False)
         object.__setattr__(self, "points", pts)
 
@@ -42,6 +45,8 @@ class Instance:
     def n(self) -> int:
         return int(self.points.shape[0])
 
-    @property
+    @functools.cached_property
     def sha256(self) -> str:
+        """:func:`points_sha256` of the points, computed once (they are read-only:
+        the array is the instance's own, or shared with another instance)."""
         return points_sha256(self.points)

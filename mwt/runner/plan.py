@@ -25,7 +25,7 @@ from mwt.instances.base import Instance
 from mwt.runner.config import solver_schema
 from mwt.runner.instances import resolve_instances
 from mwt.solvers import WEIGHTS, get_solver
-from mwt.store.records import run_key
+from mwt.store.records import setting_keys
 
 
 class PlanError(ValueError):
@@ -159,21 +159,18 @@ def build_plan(cfg: DictConfig | Mapping[str, Any]) -> Plan:
         grid = part.get("grid")
         grid = c.get("grid") or {} if grid is None else grid
         settings = _settings(solver_conf, grid, weight, where)
+        keys = [
+            setting_keys(solver=s["solver"], params=s["params"], weight=weight) for s in settings
+        ]
         repeats = part.get("repeats") or c.get("repeats")
         seeds_given = part.get("seeds") if part.get("seeds") is not None else c.get("seeds")
         seeds = _seeds(repeats, int(c.get("seed0", 0)), seeds_given, where)
         for inst in instances:
             all_instances.add(inst.sha256)
             sha = inst.sha256
-            for s in settings:
+            for s, setting_key in zip(settings, keys, strict=True):
                 for seed in seeds if s["stochastic"] else [None]:
-                    key = run_key(
-                        instance_sha256=sha,
-                        solver=s["solver"],
-                        params=s["params"],
-                        seed=seed,
-                        weight=weight,
-                    )
+                    key = setting_key(sha, seed)
                     if key in seen:
                         continue
                     seen.add(key)

@@ -17,7 +17,7 @@ from mwt.result import Result
 from mwt.solvers import protocol
 from mwt.solvers.cache import PrecomputeCache
 from mwt.solvers.params import ParamSpec, RustStruct, params_class
-from mwt.validation import validate
+from mwt.validation import validate_weighed
 
 # A solver core: (points, weight, seed, params, progress) -> dict with at least
 # "edges"; optional "trace", "evaluations", "info", "interrupted" (the layout of
@@ -149,12 +149,11 @@ class SolverSpec:
         out = self.core(pts, weight, seed, p, progress)
         seconds = time.perf_counter() - t0
         edges = np.ascontiguousarray(out["edges"], dtype=np.int32)
-        report = validate(pts, edges)
-        total = _core.total_weight(pts, edges.astype(np.int64), weight)
+        report, total = validate_weighed(pts, edges, weight)
         result = Result(
             solver=self.name,
             weight_type=weight,
-            weight=float(total),
+            weight=total,
             edges=edges,
             seconds=seconds,
             params={f.name: getattr(p, f.name) for f in dataclasses.fields(p)},  # scalars

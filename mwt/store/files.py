@@ -30,6 +30,7 @@ import fcntl
 import functools
 import hashlib
 import json
+import math
 import os
 import re
 import socket
@@ -40,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 
 from mwt.store.records import SchemaError, migrate
 
@@ -162,7 +164,54 @@ def _object_hook(d: dict[str, Any]) -> Any:
 
 def dumps(record: dict[str, Any]) -> str:
     """The JSON text of a record (numpy arrays encoded by :func:`encode_array`)."""
-    return json.dumps(record, separators=(",", ":"), default=_json_default)
+    return dumps_bytes(record).decode("utf-8")
+
+
+def dumps_bytes(record: dict[str, Any]) -> bytes:
+    """:func:`dumps` as UTF-8 bytes, what a record file holds.
+
+    A record of plain values (str keys, finite floats, numeric arrays: every
+    record the runner makes) is written by orjson, 3x faster than the standard
+    library; it reads back the same values. Anything else falls back to the
+    standard library, whose output it has always been: orjson would write a
+    NaN or an infinity as null (the standard library writes ``NaN``, read back
+    as NaN), refuses integers beyond 64 bits and non-str keys, and encodes
+    some types (enums, dataclasses) otherwise than :func:`_json_default`.
+    """
+    if _plain(record):
+        try:
+            return orjson.dumps(record, default=_json_default)
+        except orjson.JSONEncodeError:
+            pass  # an integer beyond 64 bits, nesting too deep, ...: the standard library
+    return json.dumps(record, separators=(",", ":"), default=_json_default).encode("utf-8")
+
+
+#: types orjson writes as the standard library does (exact types: subclasses are checked)
+_LEAVES = frozenset({str, int, bool, type(None)})
+
+
+def _plain(value: Any) -> bool:
+    """Whether orjson writes ``value`` as the standard library does (up to spelling):
+    str-keyed dicts, lists and tuples of str, int, bool, None, finite floats,
+    numeric arrays and finite numpy scalars. (Exact types first: this runs on
+    every record.)"""
+    t = type(value)
+    if t is dict:
+        for k, v in value.items():
+            if type(k) is not str or (type(v) not in _LEAVES and not _plain(v)):
+                return False
+        return True
+    if t is float:
+        return math.isfinite(value)
+    if t is list or t is tuple:
+        return all(type(v) in _LEAVES or _plain(v) for v in value)
+    if t is np.ndarray:
+        return value.dtype.kind in "biuf"  # written by encode_array, bit-exact
+    if t in _LEAVES:
+        return True
+    if isinstance(value, np.generic):
+        return value.dtype.kind in "biu" or _plain(value.item())
+    return False  # anything else (subclasses included): the standard library
 
 
 def loads(text: str) -> Any:
@@ -175,15 +224,19 @@ class RunStore:
     def __init__(self, root: str | os.PathLike[str]) -> None:
         self.root = Path(root)
         self.runs_dir = self.root / "runs"
-        self._made: set[Path] = set()
+        #: ``runs_dir`` as a str: the per-run paths are built as strings (a pathlib
+        #: join costs more than the system call it names)
+        self._runs = os.fspath(self.runs_dir)
+        self._made: set[str] = set()
         #: False once :meth:`claim` found that this filesystem has no flock
         self.locking = True
         #: whether :meth:`claim` uses byte-range locks on ``runs/.claims``
         self._range_locks = F_OFD_SETLK is not None
 
-    def _mkdir(self, d: Path) -> None:
+    def _mkdir(self, d: str | os.PathLike[str]) -> None:
+        d = os.fspath(d)
         if d not in self._made:
-            d.mkdir(parents=True, exist_ok=True)
+            os.makedirs(d, exist_ok=True)
             self._made.add(d)
 
     def make_folders(self) -> None:
@@ -202,7 +255,11 @@ class RunStore:
         return self.runs_dir / key[:2]
 
     def path(self, key: str, *, failed: bool = False) -> Path:
-        return self._dir(key) / (key + (FAILED_SUFFIX if failed else OK_SUFFIX))
+        return Path(self._file(key, failed))
+
+    def _file(self, key: str, failed: bool = False) -> str:
+        """:meth:`path` as a str."""
+        return f"{self._runs}/{key[:2]}/{key}{FAILED_SUFFIX if failed else OK_SUFFIX}"
 
     # -- queries ----------------------------------------------------------
     def scan(self) -> tuple[set[str], set[str]]:
@@ -246,7 +303,7 @@ class RunStore:
         return rec.get("solver_version")
 
     def has(self, key: str) -> bool:
-        return self.path(key).exists()
+        return os.path.exists(self._file(key))
 
     def read(self, path: Path) -> dict[str, Any]:
         """The record in ``path``, migrated to the current schema.
@@ -353,11 +410,12 @@ class RunStore:
         """
         key = record["key"]
         failed = record["status"] != "ok"
-        final = self.path(key, failed=failed)
-        data = dumps(record).encode("utf-8")
-        tmp = final.parent / f".{key}.{_host()}.{os.getpid()}{TMP_SUFFIX}"
+        folder = f"{self._runs}/{key[:2]}"
+        final = f"{folder}/{key}{FAILED_SUFFIX if failed else OK_SUFFIX}"
+        data = dumps_bytes(record)
+        tmp = f"{folder}/.{key}.{_host()}.{os.getpid()}{TMP_SUFFIX}"
         try:
-            self._mkdir(final.parent)
+            self._mkdir(folder)
             # os-level calls: a run's record is a few KB, and Python's file object
             # costs more system calls (fstat, ioctl, lseek) than the write itself
             fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC, 0o666)
@@ -371,17 +429,17 @@ class RunStore:
                 os.close(fd)
             os.replace(tmp, final)
             if fsync:  # the rename itself: the folder's entry
-                fsync_dir(final.parent)
+                fsync_dir(folder)
         except BaseException as e:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
             if isinstance(e, OSError) and e.errno in FULL:
-                raise DiskFullError(final, e) from None
+                raise DiskFullError(Path(final), e) from None
             raise
         if not failed:
             with contextlib.suppress(FileNotFoundError):
-                os.unlink(self.path(key, failed=True))
-        return final
+                os.unlink(f"{folder}/{key}{FAILED_SUFFIX}")
+        return Path(final)
 
     @contextlib.contextmanager
     def claim(self, key: str) -> Iterator[bool]:
@@ -416,7 +474,7 @@ class RunStore:
             yield held
 
     def _claims_fd(self) -> int:
-        path = self.runs_dir / CLAIMS
+        path = f"{self._runs}/{CLAIMS}"
         try:
             return os.open(path, os.O_RDWR | os.O_CLOEXEC)
         except FileNotFoundError:
@@ -501,7 +559,7 @@ def _range_lock(fd: int, key: str) -> bool:
     return True
 
 
-def fsync_dir(path: Path) -> None:
+def fsync_dir(path: str | os.PathLike[str]) -> None:
     """fsync a folder, so that a rename into it survives a power cut."""
     fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
     try:

@@ -129,6 +129,60 @@ def run_key(
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+#: stand-ins for the per-run fields in :func:`setting_keys`' template
+_SHA_SLOT = "\0mwt:instance_sha256\0"
+_SEED_SLOT = "\0mwt:seed\0"
+
+
+def setting_keys(
+    *,
+    solver: str,
+    params: dict[str, Any],
+    weight: str,
+    key_version: int = KEY_VERSION,
+) -> Callable[[str, int | None], str]:
+    """The run keys of one setting: ``keys(instance_sha256, seed)`` is
+    :func:`run_key` of those fields and this setting, whose JSON is made once
+    (a study or a trial keys many instance x seed pairs of one setting).
+
+    The canonical text is cut around two stand-ins for the per-run fields,
+    which are then spelled by the same encoder ``json.dumps`` uses, so the
+    text, hence the key, is the same byte for byte.
+    """
+    ident = {
+        "schema": key_version,
+        "instance_sha256": _SHA_SLOT,
+        "solver": solver,
+        "params": params,
+        "seed": _SEED_SLOT,
+        "weight": weight,
+    }
+    text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
+    sha_slot, seed_slot = json.dumps(_SHA_SLOT), json.dumps(_SEED_SLOT)
+    if text.count(sha_slot) != 1 or text.count(seed_slot) != 1:  # a parameter value holds one
+
+        def keyed(instance_sha256: str, seed: int | None) -> str:
+            return run_key(
+                instance_sha256=instance_sha256,
+                solver=solver,
+                params=params,
+                seed=seed,
+                weight=weight,
+                key_version=key_version,
+            )
+
+        return keyed
+    head, rest = text.split(sha_slot)
+    mid, tail = rest.split(seed_slot)  # sorted: "instance_sha256" < "params" < ... < "seed"
+    dumps = json.dumps
+
+    def key(instance_sha256: str, seed: int | None) -> str:
+        text = f"{head}{dumps(instance_sha256)}{mid}{dumps(seed)}{tail}"
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    return key
+
+
 #: ``MIGRATIONS[v]`` upgrades a record of version ``v`` to ``v + 1``. Schema 1 is the
 #: first; when a field changes, bump :data:`SCHEMA_VERSION` and add the step here.
 def _v1_to_v2(rec: dict[str, Any]) -> dict[str, Any]:

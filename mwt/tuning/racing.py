@@ -116,21 +116,21 @@ class Race:
         A stored record of another solver version (older code) is rerun and
         replaced. Waits while another worker executes the same run.
         """
-        path = self.store.path(run.key)
+        store = self.store
         while True:
-            if path.exists():
-                rec = self.store.read(path)
+            if store.has(run.key):
+                rec = store.read(store.path(run.key))
                 if rec.get("solver_version") == self.version:
                     return rec, False
-            with self.store.claim(run.key) as claimed:
+            with store.claim(run.key) as claimed:
                 if claimed:
-                    if path.exists():
-                        rec = self.store.read(path)
+                    if store.has(run.key):
+                        rec = store.read(store.path(run.key))
                         if rec.get("solver_version") == self.version:
                             return rec, False  # another worker ran it meanwhile
                     rec = execute(run, self.setup.name)
                     rec["part"] = PART
-                    self.store.write(rec)
+                    store.write(rec)
                     return rec, True
             time.sleep(0.1)
 

@@ -25,7 +25,7 @@ from mwt.runner.config import solver_schema
 from mwt.runner.instances import InstanceConfigError
 from mwt.runner.plan import PlanError, Run, build_plan
 from mwt.solvers import WEIGHTS
-from mwt.store.records import run_key
+from mwt.store.records import setting_keys
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.space import (
     SearchSpace,
@@ -157,19 +157,12 @@ class TuneSetup:
             PlanError: the combination is not a valid setting of the solver.
         """
         resolved = self.setting(params)
-        out: list[Run] = []
-        for inst, seed in self.pairs:
-            key = run_key(
-                instance_sha256=inst.sha256,
-                solver=self.solver.name,
-                params=resolved,
-                seed=seed,
-                weight=self.weight,
-            )
-            out.append(
-                Run(key, len(out), "tune", inst, self.solver.name, resolved, seed, self.weight)
-            )
-        return out
+        name, weight = self.solver.name, self.weight
+        key = setting_keys(solver=name, params=resolved, weight=weight)
+        return [
+            Run(key(inst.sha256, seed), i, "tune", inst, name, resolved, seed, weight)
+            for i, (inst, seed) in enumerate(self.pairs)
+        ]
 
     def fingerprint(self) -> dict[str, Any]:
         """What makes two launches the same study (checked when a study is resumed)."""

@@ -28,8 +28,20 @@ pub fn points_from_array(a: &PyReadonlyArray2<'_, f64>) -> PyResult<PointSet> {
     PointSet::new(pts).map_err(to_py_err)
 }
 
-/// An (m, 2) int64 array into edges, checking the indices against n.
-pub fn edges_from_array(a: &PyReadonlyArray2<'_, i64>, n: usize) -> PyResult<Vec<Edge>> {
+/// An (m, 2) int32 or int64 array into edges, checking the indices against n.
+/// Solvers return int32 edges: taking them as they are saves the caller a copy.
+pub fn edges_from_any(a: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Edge>> {
+    if let Ok(e) = a.extract::<PyReadonlyArray2<'_, i32>>() {
+        return edges_from_array(&e, n);
+    }
+    edges_from_array(&a.extract::<PyReadonlyArray2<'_, i64>>()?, n)
+}
+
+/// An (m, 2) integer array into edges, checking the indices against n.
+pub fn edges_from_array<T>(a: &PyReadonlyArray2<'_, T>, n: usize) -> PyResult<Vec<Edge>>
+where
+    T: numpy::Element + Copy + Into<i64>,
+{
     let shape = a.shape();
     if shape[1] != 2 && shape[0] != 0 {
         return Err(PyValueError::new_err(format!(
@@ -40,7 +52,7 @@ pub fn edges_from_array(a: &PyReadonlyArray2<'_, i64>, n: usize) -> PyResult<Vec
     let v = a.as_array();
     let mut out = Vec::with_capacity(shape[0]);
     for (k, r) in v.rows().into_iter().enumerate() {
-        let (x, y) = (r[0], r[1]);
+        let (x, y): (i64, i64) = (r[0].into(), r[1].into());
         if x < 0 || y < 0 || x as u64 >= n as u64 || y as u64 >= n as u64 {
             return Err(to_py_err(MwtError::EdgeOutOfRange { k, a: x, b: y, n }));
         }

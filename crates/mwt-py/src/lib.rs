@@ -12,7 +12,7 @@ mod params;
 mod protocol;
 mod validate;
 
-use convert::{edges_from_array, edges_to_array, points_from_array, to_py_err};
+use convert::{edges_from_any, edges_to_array, points_from_array, to_py_err};
 use mwt_core::geometry::{hull, weight};
 use mwt_core::{PointSet, Weight};
 use numpy::{PyArray2, PyReadonlyArray2};
@@ -32,16 +32,17 @@ fn convex_hull(py: Python<'_>, points: PyReadonlyArray2<'_, f64>) -> PyResult<Ve
     Ok(py.detach(|| hull::convex_hull(&ps)))
 }
 
-/// Total weight of `edges` ("euclidean" or "squared"), compensated and order-independent.
+/// Total weight of `edges` (m x 2, int32 or int64; "euclidean" or "squared"),
+/// compensated and order-independent.
 #[pyfunction]
 fn total_weight(
     py: Python<'_>,
     points: PyReadonlyArray2<'_, f64>,
-    edges: PyReadonlyArray2<'_, i64>,
+    edges: &Bound<'_, PyAny>,
     weight: &str,
 ) -> PyResult<f64> {
     let ps = points_from_array(&points)?;
-    let es = edges_from_array(&edges, ps.len())?;
+    let es = edges_from_any(edges, ps.len())?;
     let w = Weight::parse(weight).map_err(to_py_err)?;
     Ok(py.detach(|| weight::total_weight(ps.points(), &es, w)))
 }

@@ -1,22 +1,29 @@
 //! Binding of the independent validator: `_core.validate(points, edges) -> dict`.
 
-use crate::convert::{edges_from_array, points_from_array};
+use crate::convert::{edges_from_any, points_from_array, to_py_err};
+use mwt_core::geometry::weight;
+use mwt_core::Weight;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Check that `edges` (m x 2, int64) triangulate `points` (n x 2, float64)
-/// with exact predicates. Returns a dict with keys `valid`, `n_points`,
-/// `n_edges`, `expected_edges` and `problems` (list of str). Raises
-/// ValueError for invalid points or out-of-range edge indices.
+/// Check that `edges` (m x 2, int32 or int64) triangulate `points` (n x 2,
+/// float64) with exact predicates. Returns a dict with keys `valid`,
+/// `n_points`, `n_edges`, `expected_edges` and `problems` (list of str), and
+/// with `weight` ("euclidean" or "squared") also `total_weight`, the edges'
+/// total weight (as `total_weight` computes it: one call where a run needs
+/// both). Raises ValueError for invalid points or out-of-range edge indices.
 #[pyfunction]
+#[pyo3(signature = (points, edges, weight=None))]
 pub fn validate<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
-    edges: PyReadonlyArray2<'py, i64>,
+    edges: &Bound<'py, PyAny>,
+    weight: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let ps = points_from_array(&points)?;
-    let es = edges_from_array(&edges, ps.len())?;
+    let es = edges_from_any(edges, ps.len())?;
+    let w = weight.map(Weight::parse).transpose().map_err(to_py_err)?;
     let rep = py.detach(|| mwt_core::triangulation::validate::validate(&ps, &es));
     let d = PyDict::new(py);
     d.set_item("valid", rep.valid)?;
@@ -25,5 +32,9 @@ pub fn validate<'py>(
     d.set_item("expected_edges", rep.expected_edges)?;
     let problems: Vec<String> = rep.problems.iter().map(|p| p.to_string()).collect();
     d.set_item("problems", problems)?;
+    if let Some(w) = w {
+        let total = py.detach(|| weight::total_weight(ps.points(), &es, w));
+        d.set_item("total_weight", total)?;
+    }
     Ok(d)
 }

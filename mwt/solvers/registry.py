@@ -156,7 +156,7 @@ class SolverSpec:
             weight=total,
             edges=edges,
             seconds=seconds,
-            params={f.name: getattr(p, f.name) for f in dataclasses.fields(p)},  # scalars
+            params=dict(vars(p)),  # its fields (a generated dataclass: nothing else), scalars
             seed=seed,
             validation=report,
             trace=protocol.checked_trace(out.get("trace", {}), self.name),

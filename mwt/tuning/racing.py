@@ -25,7 +25,7 @@ from typing import Any
 import optuna
 
 from mwt.instances.base import Instance
-from mwt.runner.execute import execute
+from mwt.runner.execute import execute, provenance
 from mwt.runner.plan import PlanError, Run
 from mwt.solvers import get_solver
 from mwt.store.files import RunStore
@@ -109,6 +109,7 @@ class Race:
         self.reused = 0
         #: the trials' ``worker`` attribute
         self.worker = worker_name()
+        provenance()  # now (git runs in a subprocess), not in the first trial's first run
 
     def result(self, run: Run) -> tuple[dict[str, Any], bool]:
         """The run's record, and whether it was executed now (else read back).
@@ -116,23 +117,31 @@ class Race:
         A stored record of another solver version (older code) is rerun and
         replaced. Waits while another worker executes the same run.
         """
+        # Claimed first, then looked up: a run is new far more often than stored,
+        # and the lookup under the claim is needed anyway (another worker may
+        # have finished it just before).
         store = self.store
         while True:
-            if store.has(run.key):
-                rec = store.read(store.path(run.key))
-                if rec.get("solver_version") == self.version:
-                    return rec, False
             with store.claim(run.key) as claimed:
                 if claimed:
-                    if store.has(run.key):
-                        rec = store.read(store.path(run.key))
-                        if rec.get("solver_version") == self.version:
-                            return rec, False  # another worker ran it meanwhile
+                    rec = self.stored(run)
+                    if rec is not None:
+                        return rec, False
                     rec = execute(run, self.setup.name)
                     rec["part"] = PART
                     store.write(rec)
                     return rec, True
+            rec = self.stored(run)  # another worker has it: it may be done already
+            if rec is not None:
+                return rec, False
             time.sleep(0.1)
+
+    def stored(self, run: Run) -> dict[str, Any] | None:
+        """The run's stored record, if this solver version made it."""
+        if not self.store.has(run.key):
+            return None
+        rec = self.store.read(self.store.path(run.key))
+        return rec if rec.get("solver_version") == self.version else None
 
     def objective(self, trial: optuna.Trial) -> float:
         """Suggest the trial's setting and race it; its mean gap in percent.

@@ -581,3 +581,16 @@ def test_instance_points_are_its_own_and_hashed_once() -> None:
         inst.points[0, 0] = 1.0
     again = Instance("w", inst.points)  # an instance's own array is shared, not copied
     assert again.points is inst.points and again.sha256 == sha
+
+
+def test_an_instances_points_are_checked_once_and_bad_ones_always_refused() -> None:
+    from mwt.instances.base import Instance
+    from mwt.solvers import solve
+
+    bad = Instance("line", np.array([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]))
+    for _ in range(2):  # a failed check is not remembered as a pass
+        with pytest.raises(ValueError, match="collinear"):
+            solve(bad, "greedy")
+    assert "checked_points" not in bad.__dict__
+    good = Instance("u", np.random.default_rng(2).uniform(0, 1, (12, 2)))
+    assert solve(good, "greedy").valid and good.__dict__["checked_points"] is good.points

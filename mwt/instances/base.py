@@ -46,6 +46,16 @@ class Instance:
         return int(self.points.shape[0])
 
     @functools.cached_property
+    def checked_points(self) -> np.ndarray:
+        """The points, once the core's input check (``check_points``) accepted
+        them: checked on the first use only, as they cannot change. ValueError
+        (each time) if they are not a valid point set."""
+        from mwt import _core
+
+        _core.check_points(self.points)
+        return self.points
+
+    @functools.cached_property
     def sha256(self) -> str:
         """:func:`points_sha256` of the points, computed once (they are read-only:
         the array is the instance's own, or shared with another instance)."""

@@ -12,6 +12,7 @@ import numpy as np
 
 from mwt import _core
 from mwt.arrays import as_points
+from mwt.instances.base import Instance
 from mwt.messages import shown
 from mwt.result import Result
 from mwt.solvers import protocol
@@ -137,8 +138,11 @@ class SolverSpec:
         progress: Any = None,
         **params: Any,
     ) -> Result:
-        pts = as_points(points_or_instance)
-        _core.check_points(pts)
+        if isinstance(points_or_instance, Instance):  # checked once per instance
+            pts = points_or_instance.checked_points
+        else:
+            pts = as_points(points_or_instance)
+            _core.check_points(pts)
         p = self.make_params(weight=weight, where=f"{self.name}: ", **params)
         seed = check_seed(seed)
         if not self.stochastic:

@@ -358,3 +358,15 @@ def test_setting_keys_are_run_keys():
                     args = dict(instance_sha256=sha, solver=solver, params=params, weight=weight)
                     assert key(sha, seed) == run_key(**args, seed=seed)
     assert setting_keys(solver="aco", params={"rho": 0.1}, weight="squared")("ab" * 32, 3) == KEY_V1
+
+
+def test_claim_bytes_are_those_of_earlier_versions():
+    # Workers of an older mwt on the same study lock the byte of the first 15 hex
+    # digits of the key's SHA-256: the same byte keeps their claims exclusive.
+    import hashlib
+
+    from mwt.store.files import lock_offset
+
+    for key in (run_key(**KEY_ARGS), "0" * 64, "f" * 64, "k"):
+        assert lock_offset(key) == int(hashlib.sha256(key.encode()).hexdigest()[:15], 16)
+    assert lock_offset(run_key(**KEY_ARGS)) == lock_offset(KEY_V1) == 0x859BA111511217F

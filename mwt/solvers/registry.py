@@ -94,7 +94,9 @@ class SolverSpec:
         every value checked against its declaration and the relations between
         them (with ``weight`` when given); ValueError names the first bad one."""
         try:  # the same parameters again (the runs of one setting): checked once
-            memo = (weight, tuple((k, type(v), v) for k, v in sorted(params.items())))
+            # (with their types: 1, 1.0 and True are equal keys; another order of
+            # the same parameters only misses the memo)
+            memo = (weight, tuple(params.items()), tuple(map(type, params.values())))
             values = self._checked.get(memo)
         except TypeError:  # an unhashable value: checked below, where it fails
             memo, values = None, None

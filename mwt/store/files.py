@@ -541,17 +541,24 @@ def _host() -> str:
     return socket.gethostname()
 
 
+#: struct flock {short l_type, l_whence; off_t l_start, l_len; pid_t l_pid}, padded to 32 bytes
+_FLOCK = struct.Struct("@hhqqi" + "x" * (32 - struct.calcsize("@hhqqi")))
+
+
+def lock_offset(key: str) -> int:
+    """The byte of ``runs/.claims`` that claims ``key``: the first 60 bits of its SHA-256."""
+    return int.from_bytes(hashlib.sha256(key.encode()).digest()[:8], "big") >> 4
+
+
 def _range_lock(fd: int, key: str) -> bool:
     """Lock the byte of ``key`` (60 bits of its hash as the offset) in the open
     file ``fd`` without waiting: True if taken, False if another open file
     description holds it. Two keys share a byte with probability 2**-60; the
     cost of a clash would be a wait, never a duplicated run."""
     assert F_OFD_SETLK is not None
-    offset = int(hashlib.sha256(key.encode()).hexdigest()[:15], 16)
-    # struct flock {short l_type, l_whence; off_t l_start, l_len; pid_t l_pid} (l_pid 0)
-    lock = struct.pack("@hhqqi", fcntl.F_WRLCK, os.SEEK_SET, offset, 1, 0)
+    offset = lock_offset(key)
     try:
-        fcntl.fcntl(fd, F_OFD_SETLK, lock.ljust(32, b"\0"))
+        fcntl.fcntl(fd, F_OFD_SETLK, _FLOCK.pack(fcntl.F_WRLCK, os.SEEK_SET, offset, 1, 0))
     except OSError as e:
         if e.errno in (errno.EAGAIN, errno.EACCES):
             return False

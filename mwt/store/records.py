@@ -174,10 +174,15 @@ def setting_keys(
         return keyed
     head, rest = text.split(sha_slot)
     mid, tail = rest.split(seed_slot)  # sorted: "instance_sha256" < "params" < ... < "seed"
-    dumps = json.dumps
+    # json.dumps of a str is this function (ensure_ascii); a study has few seeds
+    spell = json.encoder.encode_basestring_ascii
+    seeds: dict[tuple[type, int | None], str] = {}
 
     def key(instance_sha256: str, seed: int | None) -> str:
-        text = f"{head}{dumps(instance_sha256)}{mid}{dumps(seed)}{tail}"
+        s = seeds.get((type(seed), seed))
+        if s is None:
+            s = seeds[(type(seed), seed)] = json.dumps(seed)
+        text = f"{head}{spell(instance_sha256)}{mid}{s}{tail}"
         return hashlib.sha256(text.encode()).hexdigest()
 
     return key

@@ -196,6 +196,30 @@ def test_same_seed_and_config_give_the_same_trials(tmp_path):
     assert len({repr(p) for p, _ in a}) == 4
 
 
+@pytest.mark.parametrize("pruner", ["none", "median"])
+def test_the_storage_fast_paths_give_the_trials_of_optunas_public_calls(
+    tmp_path, monkeypatch, pruner
+):
+    # The worker's cache mirrors its own trials instead of reading them back: if the
+    # mirror missed a write that the seeded TPE (or the pruner) reads, the trials
+    # after the first two (random) ones would differ.
+    over = [*TINY, "n_trials=7", f"pruner.name={pruner}", "+pruner.median.n_startup_trials=2"]
+
+    def sequence(base):
+        run_tuning(compose_tune(base, over))
+        return [
+            (t.number, t.state, t.params, t.distributions, t.values, t.intermediate_values)
+            for t in load_study(base, TINY).trials
+        ]
+
+    fast = sequence(tmp_path / "fast")
+    monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
+    assert fast == sequence(tmp_path / "public")
+    assert len({repr(t[2]) for t in fast}) == 7
+    if pruner == "median":
+        assert all(len(t[5]) > 0 for t in fast)  # reported each run
+
+
 def test_the_pruner_stops_a_clearly_worse_setting_before_its_last_run(tmp_path):
     good = "{alpha:1.0,beta:5.0,rho:0.5,elitist:true,criterion:1,heuristic:inverse_distance}"
     bad = "{alpha:0.0,beta:0.0,rho:0.5,elitist:false,criterion:1,heuristic:inverse_distance}"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import collections
 from pathlib import Path
+from typing import Any
 
 import optuna
 import pytest
@@ -134,25 +135,156 @@ def test_set_user_attrs_replaces_values_and_refuses_a_finished_trial(tmp_path, k
         later.suggest_float("a", 0.0, 3.0)
 
 
-def test_the_worker_cache_answers_only_the_first_read_of_a_trial_it_created(tmp_path):
-    from optuna.storages import RDBStorage
+class _Reads:
+    """Counts the full reads of trials an RDBStorage makes (the real calls run)."""
 
+    def __init__(self, monkeypatch, backend) -> None:
+        self.n = 0
+        for name in ("get_trial", "_get_trials"):
+            real = getattr(backend, name)
+
+            def counted(*a, _real=real, **k):
+                self.n += 1
+                return _real(*a, **k)
+
+            monkeypatch.setattr(backend, name, counted)
+
+
+def _worker_cache(tmp_path: Path, seed: int = 1) -> tuple[optuna.Study, Any, Any]:
+    """A study on a WorkerCachedStorage over a fresh RDBStorage, with mwt's TPE."""
     from mwt.tuning.storage import WorkerCachedStorage
 
     quiet_optuna()
     backend = open_storage(_target(tmp_path, "sqlite"))
-    assert isinstance(backend, RDBStorage)
-    study = optuna.create_study(study_name="s", storage=WorkerCachedStorage(backend))
-    other = _study(tmp_path, "sqlite", create=False)  # another worker's view
-    trial = study.ask()
-    assert trial._cached_frozen_trial == backend.get_trial(trial._trial_id)  # the same trial
-    other.trials[0]  # another worker can read it ...
-    other._storage.set_trial_user_attr(trial._trial_id, "seen", True)  # ... and write to it
-    assert study._storage.get_trial(trial._trial_id).user_attrs == {"seen": True}
+    storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
+    sampler = optuna.samplers.TPESampler(
+        seed=seed, multivariate=True, group=True, constant_liar=True, n_startup_trials=2
+    )
+    study = optuna.create_study(
+        study_name="s", storage=storage, sampler=sampler, load_if_exists=True
+    )
+    return study, storage, backend
+
+
+def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, monkeypatch):
+    study, storage, backend = _worker_cache(tmp_path)
+    reference = open_storage(_target(tmp_path, "sqlite"))  # reads the database itself
+    reads = _Reads(monkeypatch, backend)
+    sid = study._study_id
+
+    def same(trial: optuna.Trial) -> None:
+        before = reads.n
+        assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
+        assert storage.get_all_trials(sid) == reference.get_all_trials(sid)
+        assert reads.n == before  # answered from the mirror (and light state queries)
+
+    for number, state in enumerate([TrialState.COMPLETE, TrialState.PRUNED, TrialState.COMPLETE]):
+        trial = study.ask()
+        same(trial)
+        with one_transaction(trial, {"worker": "w", "tags": ("a", 1)}):  # a tuple: JSON list
+            _suggest(trial)
+        same(trial)
+        trial.suggest_float("late", 0.0, 1.0, step=0.25)  # a parameter written on its own
+        trial.set_user_attr("runs", 3)
+        set_user_attrs(trial, {"runs": 4, "mean_gap_pct": 1.5})
+        storage.set_trial_system_attr(trial._trial_id, "note", {"x": [1, 2]})
+        trial.report(2.5, 0)
+        trial.report(float("inf"), 1)  # stored as a flag, read back as inf
+        same(trial)
+        before = reads.n
+        told = study.tell(trial, 1.0 + number if state == TrialState.COMPLETE else None, state)
+        assert reads.n == before  # neither the check nor the returned trial read it back
+        assert told == reference.get_trial(trial._trial_id)  # completion time and all
+        assert told.state == state
+        same(trial)
+    assert [t.values for t in reference.get_all_trials(sid)] == [[1.0], [float("inf")], [3.0]]
+    # a waiting trial popped by this worker: read once (as Trial reads it), then mirrored
     study.enqueue_trial({"a": 1.0})
-    queued = study.ask()  # a waiting trial: read from the database, fixed parameters and all
-    assert queued._cached_frozen_trial == backend.get_trial(queued._trial_id)
+    queued = study.ask()
+    assert queued._cached_frozen_trial == reference.get_trial(queued._trial_id)
     assert queued.suggest_float("a", 0.0, 3.0) == 1.0
+    queued.report(0.5, 0)
+    same(queued)
+
+
+def test_the_worker_cache_reads_other_workers_trials_as_optuna_does(tmp_path):
+    mine, storage, _ = _worker_cache(tmp_path)
+    theirs, _, _ = _worker_cache(tmp_path, seed=2)  # another worker
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    sid = mine._study_id
+    other = theirs.ask()
+    other.suggest_float("a", 0.0, 3.0)
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)  # its running trial
+    own = mine.ask()
+    other.suggest_float("b", 0.0, 3.0)  # written after this worker's last look
+    other.set_user_attr("runs", 2)
+    got = {t.number: t for t in storage.get_all_trials(sid)}
+    assert got[other.number].params.keys() == {"a", "b"}  # re-read: the constant liar sees it
+    assert list(got.values()) == reference.get_all_trials(sid)
+    theirs.tell(other, 1.0)
+    mine.tell(own, 2.0)
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)
+    assert storage.get_trial(other._trial_id) == reference.get_trial(other._trial_id)
+
+
+_FAIL_AS_STALE = """
+import sys, optuna
+from mwt.tuning.storage import StorageTarget, fail_stale_trials, open_storage
+from mwt.tuning.worker import quiet_optuna
+quiet_optuna()
+target = StorageTarget("sqlite", sys.argv[1], 10, 30, 3)
+study = optuna.load_study(study_name="s", storage=open_storage(target))
+fail_stale_trials(study)
+"""
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_trial_failed_as_stale_by_another_process_is_refused_as_optuna_refuses_it(
+    tmp_path, monkeypatch, fast
+):
+    import subprocess
+    import sys
+
+    import sqlalchemy
+    from optuna.storages._rdb import models
+
+    from mwt.tuning.storage import WorkerCachedStorage
+    from mwt.tuning.worker import tell
+
+    if not fast:
+        monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
+    quiet_optuna()
+    backend = open_storage(_target(tmp_path, "sqlite"))
+    storage = WorkerCachedStorage(backend) if fast else backend  # Optuna wraps the latter
+    study = optuna.create_study(study_name="s", storage=storage)  # type: ignore[arg-type]
+    assert isinstance(study._storage, WorkerCachedStorage) == fast
+    first, second = study.ask(), study.ask()  # two running trials of this worker
+    for trial in (first, second):
+        with one_transaction(trial, {"worker": "w"}):
+            _suggest(trial)
+        trial.report(1.0, 0)
+        study._storage.record_heartbeat(trial._trial_id)
+    with backend.engine.begin() as conn:  # this worker fell silent a minute ago
+        conn.execute(
+            sqlalchemy.update(models.TrialHeartbeatModel).values(
+                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+            )
+        )
+    url = _target(tmp_path, "sqlite").url
+    subprocess.run([sys.executable, "-c", _FAIL_AS_STALE, url], check=True, timeout=120)
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    sid = study._study_id
+    # the first trial is first read by tell, the second first listed
+    with pytest.raises(ValueError, match="Cannot tell a FAIL trial"):
+        study.tell(first, 1.0)
+    assert study._storage.get_trial(first._trial_id) == reference.get_trial(first._trial_id)
+    assert study.get_trials() == reference.get_all_trials(sid)  # both failed, two retries
+    assert [t.state for t in study.get_trials()] == [TrialState.FAIL] * 2 + [TrialState.WAITING] * 2
+    with pytest.raises(ValueError, match="Cannot tell a FAIL trial"):
+        tell(study, second, 1.0, TrialState.COMPLETE)
+    with pytest.raises(UpdateFinishedTrialError):  # the database's check
+        second.report(2.0, 1)
+    assert study.get_trials() == reference.get_all_trials(sid)
 
 
 def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):

@@ -29,7 +29,7 @@ import os
 import threading
 import time
 import warnings
-from collections.abc import Callable, Container, Iterator
+from collections.abc import Callable, Container, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,7 +37,10 @@ from typing import Any
 import optuna
 from optuna.exceptions import ExperimentalWarning
 from optuna.storages import JournalStorage, RDBStorage, RetryHeartbeatStaleTrialCallback
-from optuna.storages._cached_storage import _CachedStorage  # what load_study wraps RDBStorage in
+from optuna.storages._cached_storage import (  # what load_study wraps RDBStorage in
+    _CachedStorage,
+    _StudyInfo,
+)
 from optuna.storages._heartbeat import BaseHeartbeat  # the interface RDBStorage implements
 from optuna.storages.journal import JournalFileBackend
 from optuna.trial import FrozenTrial, TrialState
@@ -285,21 +288,45 @@ def fast_paths() -> bool:
 
 class WorkerCachedStorage(_CachedStorage):
     """Optuna's cache over an RDBStorage (what ``optuna.load_study`` wraps it in)
-    that also answers the first read of a trial it has just created, skips
-    the look for waiting trials when the worker has just counted none, and
-    records a heartbeat in one or two statements.
+    that also mirrors the worker's own trials, skips the look for waiting
+    trials when the worker has just counted none, and records a heartbeat in
+    one or two statements.
 
-    ``Study.ask`` creates a trial and reads it right back (``Trial.__init__``),
-    a round trip of 6 queries for what the insert returned: a running trial
-    with a number, a start time and nothing else, which no other worker
-    writes to before it has run for a grace period. Every later read of the
-    trial goes to the database, as in Optuna's cache.
+    **The mirror.** Optuna's cache reads every unfinished trial back from the
+    database whenever it lists the study's trials (``Study.ask``, each TPE
+    sampling) and whenever one is asked for (``Study.tell``, ``Trial``): on
+    SQLite 6-7 SQL statements through the ORM, about 4-5 ms each time. A
+    running trial is written only by the worker running it (its parameters,
+    attributes, reports, state); another worker only ever fails it, when its
+    heartbeat is stale. So the trials this storage creates (or pops from the
+    waiting ones) are *own*: every write to one goes to the database as
+    Optuna writes it, with its checks, and, once it succeeds, into the cached
+    trial too, converted as a read-back would convert it (JSON attribute
+    values, distributions, stored floats; the completion time is read from
+    the row). An own trial is then never read back in full: a read of it
+    looks at its state only (one light query) and answers from the mirror if
+    the state is the one mirrored, else reads it as Optuna does and stops
+    mirroring it (a trial failed as stale by another worker: ``Study.tell``
+    refuses it as on Optuna's path). Listing the trials looks up the ids and
+    states of the trials Optuna would re-read in one light query, and reads
+    in full only those that are not own (new or unfinished trials of other
+    workers: the constant liar needs their parameters) or whose state
+    changed; with one worker, none.
+
+    The mirror assumes what mwt guarantees: nothing but the trial's worker
+    writes to a running trial except to finish it. A write by another
+    process to an attribute of a running trial that is not its state is not
+    seen by this worker until the trial is finished (then Optuna's cache
+    keeps what it reads once).
     """
 
     def __init__(self, backend: RDBStorage) -> None:
         super().__init__(backend)
         self._fresh: int | None = None
         self._none_waiting = False
+        #: ids of the trials whose cached FrozenTrial is the mirror of this worker's writes
+        self._own: set[int] = set()
+        self._mirrors = _mirrorable(backend)
 
     def none_waiting(self) -> None:
         """The caller has just counted no waiting trial, under the trial lock, and
@@ -309,6 +336,8 @@ class WorkerCachedStorage(_CachedStorage):
         Only lock holders make waiting trials during a study (the stale-trial
         retries); one enqueued by hand meanwhile waits for the next ask."""
         self._none_waiting = True
+
+    # -- reads ----------------------------------------------------------------------
 
     def get_all_trials(
         self,
@@ -322,16 +351,145 @@ class WorkerCachedStorage(_CachedStorage):
         self._none_waiting = False
         return super().get_all_trials(study_id, deepcopy=deepcopy, states=states)
 
+    def get_trial(self, trial_id: int) -> FrozenTrial:
+        with self._lock:
+            if trial_id == self._fresh:  # Trial.__init__ right after the insert
+                self._fresh = None
+                return copy.deepcopy(self._cached(trial_id))
+            finished = self._get_cached_trial(trial_id)  # Optuna's: cached for good
+            if finished is not None:
+                return finished
+            if trial_id in self._own:
+                mirror = self._cached(trial_id)
+                if self._stored_state(trial_id) == mirror.state:
+                    return copy.deepcopy(mirror)  # a fresh object, as a read-back is
+                self._own.discard(trial_id)  # changed by another worker: read it
+        return super().get_trial(trial_id)
+
+    def _read_trials_from_remote_storage(self, study_id: int) -> None:
+        if not self._mirrors:
+            return super()._read_trials_from_remote_storage(study_id)
+        with self._lock:
+            if study_id not in self._studies:
+                self._studies[study_id] = _StudyInfo()
+            study = self._studies[study_id]
+            # Optuna re-reads the unfinished trials and those after the last finished one
+            last = study.last_finished_trial_id
+            rows = self._stored_states(
+                study_id, {i for i in study.unfinished_trial_ids if i <= last}, last
+            )
+            need = {
+                i
+                for i, state in rows.items()
+                if i not in self._own or self._cached(i).state != state
+            }
+            read: list[FrozenTrial] = []
+            if need:  # the ids asked for, and trials created since the light query
+                for t in self._backend._get_trials(study_id, None, need, max(need)):
+                    if t._trial_id in self._own and self._cached(t._trial_id).state == t.state:
+                        continue  # created since by this worker: the mirror is newer
+                    self._own.discard(t._trial_id)
+                    read.append(t)
+                    rows[t._trial_id] = t.state
+            self._add_trials_to_cache(study_id, read)
+            for trial_id, state in rows.items():  # Optuna's bookkeeping
+                if not state.is_finished():
+                    study.unfinished_trial_ids.add(trial_id)
+                    continue
+                study.last_finished_trial_id = max(study.last_finished_trial_id, trial_id)
+                study.unfinished_trial_ids.discard(trial_id)
+                self._own.discard(trial_id)  # finished: Optuna's cache keeps it as it is
+
+    # -- writes ---------------------------------------------------------------------
+
     def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
         self._none_waiting = False
         trial_id = super().create_new_trial(study_id, template_trial)
-        self._fresh = trial_id if template_trial is None else None
+        with self._lock:
+            self._fresh = trial_id if template_trial is None else None
+            if template_trial is None and self._mirrors:
+                self._own.add(trial_id)  # cached as the insert returned it: running, empty
         return trial_id
+
+    def set_trial_param(
+        self,
+        trial_id: int,
+        param_name: str,
+        param_value_internal: float,
+        distribution: Any,
+    ) -> None:
+        with self._mirror_on_success(trial_id):
+            super().set_trial_param(trial_id, param_name, param_value_internal, distribution)
+        with self._lock:
+            self._mirror_rows(trial_id, [(param_name, param_value_internal, distribution)], {})
+
+    def set_trial_user_attr(self, trial_id: int, key: str, value: Any) -> None:
+        with self._mirror_on_success(trial_id):
+            super().set_trial_user_attr(trial_id, key, value)
+        with self._lock:
+            self._mirror_rows(trial_id, [], {key: value})
+
+    def set_trial_system_attr(self, trial_id: int, key: str, value: Any) -> None:
+        with self._mirror_on_success(trial_id):
+            super().set_trial_system_attr(trial_id, key, value)
+        with self._lock:
+            self._change(trial_id, lambda t: t.system_attrs.update({key: _as_read(value)}))
+
+    def set_trial_intermediate_value(
+        self, trial_id: int, step: int, intermediate_value: float
+    ) -> None:
+        from optuna.storages._rdb import models
+
+        with self._mirror_on_success(trial_id):
+            super().set_trial_intermediate_value(trial_id, step, intermediate_value)
+        m = models.TrialIntermediateValueModel
+        value = m.stored_repr_to_intermediate_value(
+            *m.intermediate_value_to_stored_repr(intermediate_value)
+        )
+        with self._lock:
+            self._change(trial_id, lambda t: t.intermediate_values.__setitem__(step, value))
+
+    def set_trial_state_values(
+        self, trial_id: int, state: TrialState, values: Sequence[float] | None = None
+    ) -> bool:
+        from optuna.storages._rdb import models
+
+        with self._mirror_on_success(trial_id):
+            done = super().set_trial_state_values(trial_id, state, values)
+        if not self._mirrors:
+            return done
+        if state == TrialState.RUNNING:  # popping a waiting trial
+            if done:
+                self._mirror_popped(trial_id)
+            return done
+        with self._lock:
+            if trial_id not in self._own:
+                return done
+            if not done:  # a conflict: the database decides
+                self._own.discard(trial_id)
+                return done
+            m = models.TrialValueModel
+            stored = (
+                None
+                if values is None
+                else [m.stored_repr_to_value(*m.value_to_stored_repr(v)) for v in values]
+            )
+            completed = self._stored_completion(trial_id) if state.is_finished() else None
+
+            def finish(t: FrozenTrial) -> None:
+                t.state = state
+                if stored is not None:
+                    t.values = stored
+                if completed is not None:
+                    t.datetime_complete = completed
+
+            self._change(trial_id, finish)
+        return done
 
     def record_heartbeat(self, trial_id: int) -> None:
         """RDBStorage's heartbeat row (the database's time), with SQLAlchemy Core:
         an update, or an insert for the trial's first beat (Optuna's ORM session
-        reads the row first)."""
+        reads the row first). Called from the heartbeat thread: it touches no cache."""
         from optuna.storages._rdb import models
 
         backend = self._backend
@@ -348,13 +506,149 @@ class WorkerCachedStorage(_CachedStorage):
             if not found:
                 conn.execute(sqlalchemy.insert(beats).values(trial_id=trial_id, heartbeat=now))
 
-    def get_trial(self, trial_id: int) -> FrozenTrial:
-        if trial_id == self._fresh:
-            self._fresh = None
+    # -- the mirror (callers hold self._lock unless said) -------------------------------
+
+    def _cached(self, trial_id: int) -> FrozenTrial:
+        study_id, number = self._trial_id_to_study_id_and_number[trial_id]
+        return self._studies[study_id].trials[number]
+
+    def _change(self, trial_id: int, change: Callable[[FrozenTrial], Any]) -> None:
+        """Apply ``change`` to a copy of the own trial's mirror and cache the copy:
+        a cached trial is replaced, never changed in place, so the lists that
+        ``get_all_trials(deepcopy=False)`` handed out keep what they were."""
+        if trial_id not in self._own:
+            return
+        t = self._cached(trial_id)
+        copied = FrozenTrial(
+            number=t.number,
+            state=t.state,
+            value=None,
+            values=t.values,
+            datetime_start=t.datetime_start,
+            datetime_complete=t.datetime_complete,
+            params=dict(t.params),
+            distributions=dict(t.distributions),
+            user_attrs=dict(t.user_attrs),
+            system_attrs=dict(t.system_attrs),
+            intermediate_values=dict(t.intermediate_values),
+            trial_id=t._trial_id,
+        )
+        change(copied)
+        study_id, number = self._trial_id_to_study_id_and_number[trial_id]
+        self._studies[study_id].trials[number] = copied
+
+    def _mirror_rows(
+        self, trial_id: int, params: list[tuple[str, float, Any]], attrs: dict[str, Any]
+    ) -> None:
+        """Mirror parameters (internal values) and user attributes just written."""
+        from optuna.distributions import distribution_to_json, json_to_distribution
+
+        def write(t: FrozenTrial) -> None:
+            for name, value, dist in params:
+                stored = json_to_distribution(distribution_to_json(dist))  # as read back
+                t.distributions[name] = stored
+                t.params[name] = stored.to_external_repr(float(value))
+            for k, v in attrs.items():
+                t.user_attrs[k] = _as_read(v)
+
+        self._change(trial_id, write)
+
+    @contextlib.contextmanager
+    def _mirror_on_success(self, trial_id: int) -> Iterator[None]:
+        """A failed write leaves the trial to the database (not mirrored any more)."""
+        try:
+            yield
+        except BaseException:
             with self._lock:
-                study_id, number = self._trial_id_to_study_id_and_number[trial_id]
-                return copy.deepcopy(self._studies[study_id].trials[number])
-        return super().get_trial(trial_id)
+                self._own.discard(trial_id)
+            raise
+
+    def _mirror_popped(self, trial_id: int) -> None:
+        """A waiting trial this worker set running: read it once (``Trial`` would),
+        then mirror it."""
+        trial = self._backend.get_trial(trial_id)
+        with self._lock:
+            where = self._trial_id_to_study_id_and_number.get(trial_id)
+            if where is None or trial.state != TrialState.RUNNING:
+                return
+            self._add_trials_to_cache(where[0], [trial])
+            self._own.add(trial_id)
+            self._fresh = trial_id
+
+    def _stored_state(self, trial_id: int) -> TrialState | None:
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t = models.TrialModel
+        with self._backend.engine.connect() as conn:
+            return conn.execute(
+                sqlalchemy.select(t.state).where(t.trial_id == trial_id)
+            ).scalar_one_or_none()
+
+    def _stored_completion(self, trial_id: int) -> Any:
+        """The trial's completion time as a read-back gives it (the row holds naive
+        UTC; Optuna's model turns it into local time)."""
+        import types
+
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t = models.TrialModel
+        with self._backend.engine.connect() as conn:
+            utc = conn.execute(
+                sqlalchemy.select(t._datetime_complete_utc).where(t.trial_id == trial_id)
+            ).scalar_one_or_none()
+        return _local_time(types.SimpleNamespace(_datetime_complete_utc=utc))
+
+    def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
+        """The states of the study's trials with an id in ``ids`` or above ``above``
+        (Optuna's condition for re-reading), in one query (KeyError: no such study)."""
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t, s = models.TrialModel, models.StudyModel
+        cond = t.trial_id > above
+        if ids:
+            cond = sqlalchemy.or_(t.trial_id.in_(sorted(ids)), cond)
+        with self._backend.engine.connect() as conn:
+            if (
+                conn.execute(sqlalchemy.select(s.study_id).where(s.study_id == study_id)).first()
+                is None
+            ):
+                raise KeyError(models.NOT_FOUND_MSG)
+            query = sqlalchemy.select(t.trial_id, t.state).where(t.study_id == study_id, cond)
+            return {int(i): TrialState[state.name] for i, state in conn.execute(query)}
+
+
+def _as_read(value: Any) -> Any:
+    """An attribute value as the database gives it back (stored as JSON)."""
+    import json
+
+    return json.loads(json.dumps(value))
+
+
+def _mirrorable(backend: Any) -> bool:
+    """Whether this Optuna's RDBStorage has what the mirror's light queries use."""
+    try:
+        from optuna.storages._rdb import models
+    except ImportError:
+        return False
+    return (
+        hasattr(backend, "engine")
+        and hasattr(backend, "_get_trials")
+        and hasattr(models, "NOT_FOUND_MSG")
+        and all(hasattr(models, m) for m in ("TrialModel", "StudyModel", "TrialValueModel"))
+        and hasattr(models.TrialIntermediateValueModel, "stored_repr_to_intermediate_value")
+        and hasattr(models.TrialModel, "_datetime_complete_utc")
+        and isinstance(vars(models.TrialModel).get("datetime_complete"), property)
+    )
+
+
+def _local_time(row: Any) -> Any:
+    """``TrialModel.datetime_complete`` of an object with the model's column value."""
+    from optuna.storages._rdb import models
+
+    return vars(models.TrialModel)["datetime_complete"].fget(row)
 
 
 def rdb_backend(storage: Any) -> RDBStorage | None:
@@ -523,9 +817,16 @@ def _cached_rdb_write(
     with storage._lock:
         study_id, _ = storage._trial_id_to_study_id_and_number[trial_id]
         known = storage._studies[study_id].param_distribution
-        _write_rows(backend, trial_id, params, attrs, known)
+        try:
+            _write_rows(backend, trial_id, params, attrs, known)
+        except BaseException:
+            if isinstance(storage, WorkerCachedStorage):
+                storage._own.discard(trial_id)  # the database decides
+            raise
         for name, _, dist in params:
             known.setdefault(name, dist)
+        if isinstance(storage, WorkerCachedStorage):
+            storage._mirror_rows(trial_id, params, attrs)
 
 
 def _rows_writable(backend: RDBStorage) -> bool:

@@ -211,8 +211,10 @@ def tell(
     """``study.tell(trial, value, state=state)``, without its read-back of the trial.
 
     ``Study.tell`` checks and stores the outcome (Optuna's ``_tell_with_warning``),
-    then reads the whole trial back from the storage to return it (6 queries on
-    an RDB storage). This returns the trial as this worker knows it instead: its
+    then reads the whole trial back from the storage to return it. On an RDB
+    storage the worker's cache mirrors its own trials (:class:`WorkerCachedStorage`):
+    both reads are answered from the mirror and this is ``Study.tell``. On
+    the others this returns the trial as this worker knows it instead: its
     number, parameters, attributes and reports, and the state and values told
     (the completion time is this process's clock). The worker only logs it and
     shows it in the progress bar.
@@ -221,7 +223,7 @@ def tell(
         from optuna.study._tell import _tell_with_warning
     except ImportError:  # another Optuna: its public call
         return study.tell(trial, value, state=state)
-    if not fast_paths():
+    if not fast_paths() or isinstance(study._storage, WorkerCachedStorage):
         return study.tell(trial, value, state=state)
     told, values, _ = _tell_with_warning(
         study=study, trial=trial, value_or_values=value, state=state

@@ -258,8 +258,8 @@ def test_a_trial_failed_as_stale_by_another_process_is_refused_as_optuna_refuses
     storage = WorkerCachedStorage(backend) if fast else backend  # Optuna wraps the latter
     study = optuna.create_study(study_name="s", storage=storage)  # type: ignore[arg-type]
     assert isinstance(study._storage, WorkerCachedStorage) == fast
-    first, second = study.ask(), study.ask()  # two running trials of this worker
-    for trial in (first, second):
+    first, second, third = study.ask(), study.ask(), study.ask()  # running, this worker's
+    for trial in (first, second, third):
         with one_transaction(trial, {"worker": "w"}):
             _suggest(trial)
         trial.report(1.0, 0)
@@ -274,12 +274,15 @@ def test_a_trial_failed_as_stale_by_another_process_is_refused_as_optuna_refuses
     subprocess.run([sys.executable, "-c", _FAIL_AS_STALE, url], check=True, timeout=120)
     reference = open_storage(_target(tmp_path, "sqlite"))
     sid = study._study_id
-    # the first trial is first read by tell, the second first listed
+    # the first trial is first read by tell, the second first listed, the third first told
+    with pytest.raises(UpdateFinishedTrialError):  # the database's check, in the write
+        study._storage.set_trial_state_values(third._trial_id, TrialState.COMPLETE, [1.0])
+    assert reference.get_trial(third._trial_id).values is None  # nothing written
     with pytest.raises(ValueError, match="Cannot tell a FAIL trial"):
         study.tell(first, 1.0)
     assert study._storage.get_trial(first._trial_id) == reference.get_trial(first._trial_id)
-    assert study.get_trials() == reference.get_all_trials(sid)  # both failed, two retries
-    assert [t.state for t in study.get_trials()] == [TrialState.FAIL] * 2 + [TrialState.WAITING] * 2
+    assert study.get_trials() == reference.get_all_trials(sid)  # all failed, and retried
+    assert [t.state for t in study.get_trials()] == [TrialState.FAIL] * 3 + [TrialState.WAITING] * 3
     with pytest.raises(ValueError, match="Cannot tell a FAIL trial"):
         tell(study, second, 1.0, TrialState.COMPLETE)
     with pytest.raises(UpdateFinishedTrialError):  # the database's check

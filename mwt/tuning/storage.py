@@ -452,39 +452,89 @@ class WorkerCachedStorage(_CachedStorage):
     def set_trial_state_values(
         self, trial_id: int, state: TrialState, values: Sequence[float] | None = None
     ) -> bool:
-        from optuna.storages._rdb import models
-
-        with self._mirror_on_success(trial_id):
-            done = super().set_trial_state_values(trial_id, state, values)
-        if not self._mirrors:
-            return done
-        if state == TrialState.RUNNING:  # popping a waiting trial
-            if done:
-                self._mirror_popped(trial_id)
-            return done
         with self._lock:
-            if trial_id not in self._own:
-                return done
-            if not done:  # a conflict: the database decides
-                self._own.discard(trial_id)
-                return done
-            m = models.TrialValueModel
-            stored = (
-                None
-                if values is None
-                else [m.stored_repr_to_value(*m.value_to_stored_repr(v)) for v in values]
-            )
-            completed = self._stored_completion(trial_id) if state.is_finished() else None
+            finishing = state.is_finished() and trial_id in self._own
+        if finishing:  # Study.tell of this worker's trial: one transaction, then the mirror
+            with self._lock:
+                had_values = self._cached(trial_id).values is not None
+            with self._mirror_on_success(trial_id):
+                stored, completed = self._finish_row(trial_id, state, values, had_values)
 
             def finish(t: FrozenTrial) -> None:
                 t.state = state
                 if stored is not None:
                     t.values = stored
-                if completed is not None:
-                    t.datetime_complete = completed
+                t.datetime_complete = completed
 
-            self._change(trial_id, finish)
+            with self._lock:
+                self._change(trial_id, finish)
+            return True
+        with self._mirror_on_success(trial_id):
+            done = super().set_trial_state_values(trial_id, state, values)
+        if state == TrialState.RUNNING and done and self._mirrors:  # a waiting trial popped
+            self._mirror_popped(trial_id)
+        elif not done:  # a conflict: the database decides
+            with self._lock:
+                self._own.discard(trial_id)
         return done
+
+    def _finish_row(
+        self,
+        trial_id: int,
+        state: TrialState,
+        values: Sequence[float] | None,
+        had_values: bool = True,
+    ) -> tuple[list[float] | None, Any]:
+        """The rows of ``RDBStorage.set_trial_state_values`` finishing a trial, with
+        SQLAlchemy Core in one transaction (the ORM session reads the trial and
+        its value rows first): the state and completion time, set only if the
+        trial is not finished (else Optuna's ``UpdateFinishedTrialError``), and
+        its value rows (``had_values``: the trial may have some to replace).
+        Returns the values and completion time as read back."""
+        import types
+        from datetime import datetime
+
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t, v = models.TrialModel, models.TrialValueModel
+        row = types.SimpleNamespace()
+        vars(t)["datetime_complete"].fset(row, datetime.now())  # the model's UTC conversion
+        finished = [s for s in TrialState if s.is_finished()]
+        with self._backend.engine.begin() as conn:
+            updated = conn.execute(
+                sqlalchemy.update(t)
+                .where(t.trial_id == trial_id, t.state.not_in(finished))
+                .values({t.state: state, t._datetime_complete_utc: row._datetime_complete_utc})
+            ).rowcount
+            if not updated:  # no such trial, or finished by another worker
+                found = conn.execute(
+                    sqlalchemy.select(t.state).where(t.trial_id == trial_id)
+                ).scalar_one_or_none()
+                if found is None:
+                    raise KeyError(models.NOT_FOUND_MSG)
+                self._backend.check_trial_is_updatable(trial_id, found)
+                raise AssertionError(f"trial {trial_id} is {found} but could not be updated")
+            stored = None
+            if values is not None:
+                reprs = [v.value_to_stored_repr(x) for x in values]
+                if had_values:
+                    conn.execute(
+                        sqlalchemy.delete(v).where(v.trial_id == trial_id, v.objective < len(reprs))
+                    )
+                conn.execute(
+                    sqlalchemy.insert(v),
+                    [
+                        {"trial_id": trial_id, "objective": i, "value": x, "value_type": kind}
+                        for i, (x, kind) in enumerate(reprs)
+                    ],
+                )
+                stored = [v.stored_repr_to_value(x, kind) for x, kind in reprs]
+            if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
+                row._datetime_complete_utc = conn.execute(
+                    sqlalchemy.select(t._datetime_complete_utc).where(t.trial_id == trial_id)
+                ).scalar_one()
+        return stored, _local_time(row)  # SQLite keeps the microseconds
 
     def record_heartbeat(self, trial_id: int) -> None:
         """RDBStorage's heartbeat row (the database's time), with SQLAlchemy Core:
@@ -585,21 +635,6 @@ class WorkerCachedStorage(_CachedStorage):
                 sqlalchemy.select(t.state).where(t.trial_id == trial_id)
             ).scalar_one_or_none()
 
-    def _stored_completion(self, trial_id: int) -> Any:
-        """The trial's completion time as a read-back gives it (the row holds naive
-        UTC; Optuna's model turns it into local time)."""
-        import types
-
-        import sqlalchemy
-        from optuna.storages._rdb import models
-
-        t = models.TrialModel
-        with self._backend.engine.connect() as conn:
-            utc = conn.execute(
-                sqlalchemy.select(t._datetime_complete_utc).where(t.trial_id == trial_id)
-            ).scalar_one_or_none()
-        return _local_time(types.SimpleNamespace(_datetime_complete_utc=utc))
-
     def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
         """The states of the study's trials with an id in ``ids`` or above ``above``
         (Optuna's condition for re-reading), in one query (KeyError: no such study)."""
@@ -610,14 +645,17 @@ class WorkerCachedStorage(_CachedStorage):
         cond = t.trial_id > above
         if ids:
             cond = sqlalchemy.or_(t.trial_id.in_(sorted(ids)), cond)
+        query = (
+            sqlalchemy.select(s.study_id, t.trial_id, t.state)
+            .select_from(s)
+            .outerjoin(t, sqlalchemy.and_(t.study_id == s.study_id, cond))
+            .where(s.study_id == study_id)
+        )
         with self._backend.engine.connect() as conn:
-            if (
-                conn.execute(sqlalchemy.select(s.study_id).where(s.study_id == study_id)).first()
-                is None
-            ):
-                raise KeyError(models.NOT_FOUND_MSG)
-            query = sqlalchemy.select(t.trial_id, t.state).where(t.study_id == study_id, cond)
-            return {int(i): TrialState[state.name] for i, state in conn.execute(query)}
+            rows = conn.execute(query).all()
+        if not rows:
+            raise KeyError(models.NOT_FOUND_MSG)  # as Optuna's read of the study
+        return {int(i): TrialState[state.name] for _, i, state in rows if i is not None}
 
 
 def _as_read(value: Any) -> Any:

@@ -403,13 +403,76 @@ class WorkerCachedStorage(_CachedStorage):
     # -- writes ---------------------------------------------------------------------
 
     def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
+        import sqlalchemy.exc
+
         self._none_waiting = False
-        trial_id = super().create_new_trial(study_id, template_trial)
+        if template_trial is not None or not self._mirrors:
+            self._fresh = None
+            return super().create_new_trial(study_id, template_trial)
+        try:
+            trial = self._insert_trial(study_id)
+        except sqlalchemy.exc.OperationalError:  # busy, a lost connection: Optuna's retries
+            trial = None
+        trial_id = super().create_new_trial(study_id) if trial is None else trial._trial_id
         with self._lock:
-            self._fresh = trial_id if template_trial is None else None
-            if template_trial is None and self._mirrors:
-                self._own.add(trial_id)  # cached as the insert returned it: running, empty
+            if trial is not None:
+                self._studies.setdefault(study_id, _StudyInfo())
+                self._add_trials_to_cache(study_id, [trial])
+            self._fresh = trial_id  # Trial.__init__ reads it next
+            self._own.add(trial_id)  # cached as inserted: running, nothing else
         return trial_id
+
+    def _insert_trial(self, study_id: int) -> FrozenTrial:
+        """The rows of ``RDBStorage.create_new_trial`` without a template, with SQLAlchemy
+        Core: the study row locked (where the database can), the trial inserted
+        running, then numbered by the study's trials before it, in one transaction."""
+        import types
+        from datetime import datetime
+
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t, s = models.TrialModel, models.StudyModel
+        row = types.SimpleNamespace()
+        vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
+        with self._backend.engine.begin() as conn:
+            study = sqlalchemy.select(s.study_id).where(s.study_id == study_id).with_for_update()
+            if conn.execute(study).first() is None:
+                raise KeyError(models.NOT_FOUND_MSG)
+            trial_id = conn.execute(
+                sqlalchemy.insert(t).values(
+                    {
+                        t.study_id: study_id,
+                        t.number: None,
+                        t.state: TrialState.RUNNING,
+                        t._datetime_start_utc: row._datetime_start_utc,
+                    }
+                )
+            ).inserted_primary_key[0]
+            number = conn.execute(
+                sqlalchemy.select(sqlalchemy.func.count(t.trial_id)).where(
+                    t.study_id == study_id, t.trial_id < trial_id
+                )
+            ).scalar_one()
+            conn.execute(sqlalchemy.update(t).where(t.trial_id == trial_id).values(number=number))
+            if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
+                row._datetime_start_utc = conn.execute(
+                    sqlalchemy.select(t._datetime_start_utc).where(t.trial_id == trial_id)
+                ).scalar_one()
+        return FrozenTrial(
+            number=int(number),
+            state=TrialState.RUNNING,
+            value=None,
+            values=None,
+            datetime_start=vars(t)["datetime_start"].fget(row),
+            datetime_complete=None,
+            params={},
+            distributions={},
+            user_attrs={},
+            system_attrs={},
+            intermediate_values={},
+            trial_id=int(trial_id),
+        )
 
     def set_trial_param(
         self,
@@ -677,8 +740,11 @@ def _mirrorable(backend: Any) -> bool:
         and hasattr(models, "NOT_FOUND_MSG")
         and all(hasattr(models, m) for m in ("TrialModel", "StudyModel", "TrialValueModel"))
         and hasattr(models.TrialIntermediateValueModel, "stored_repr_to_intermediate_value")
-        and hasattr(models.TrialModel, "_datetime_complete_utc")
-        and isinstance(vars(models.TrialModel).get("datetime_complete"), property)
+        and all(hasattr(models.TrialModel, f"_datetime_{w}_utc") for w in ("start", "complete"))
+        and all(
+            isinstance(vars(models.TrialModel).get(f"datetime_{w}"), property)
+            for w in ("start", "complete")
+        )
     )
 
 

@@ -921,8 +921,11 @@ def _cached_rdb_write(
     with storage._lock:
         study_id, _ = storage._trial_id_to_study_id_and_number[trial_id]
         known = storage._studies[study_id].param_distribution
+        fresh = None  # the attribute keys the trial is known not to have
+        if isinstance(storage, WorkerCachedStorage) and trial_id in storage._own:
+            fresh = set(attrs) - set(storage._cached(trial_id).user_attrs)
         try:
-            _write_rows(backend, trial_id, params, attrs, known)
+            _write_rows(backend, trial_id, params, attrs, known, fresh)
         except BaseException:
             if isinstance(storage, WorkerCachedStorage):
                 storage._own.discard(trial_id)  # the database decides
@@ -953,12 +956,14 @@ def _write_rows(
     params: list[tuple[str, float, Any]],
     attrs: dict[str, Any],
     known: dict[str, Any],
+    fresh: set[str] | None = None,
 ) -> None:
     """Insert a trial's parameter rows and upsert its user attribute rows in one
     transaction: the rows and checks of ``RDBStorage.set_trial_param`` and
     ``set_trial_user_attr`` (the trial exists and is updatable; a parameter's
     distribution is compatible with the study's earlier one, ``known`` holding
-    those already checked), in 3-5 statements instead of 4-6 per row."""
+    those already checked; ``fresh``, attribute keys the trial has no row of: the
+    mirror of a worker's own trial knows), in 2-5 statements instead of 4-6 per row."""
     import json
 
     import sqlalchemy
@@ -998,9 +1003,11 @@ def _write_rows(
         if new:
             conn.execute(sqlalchemy.insert(rows), new)
         if attrs:
-            conn.execute(
-                sqlalchemy.delete(user).where(user.trial_id == trial_id, user.key.in_(list(attrs)))
-            )
+            replaced = [k for k in attrs if fresh is None or k not in fresh]
+            if replaced:
+                conn.execute(
+                    sqlalchemy.delete(user).where(user.trial_id == trial_id, user.key.in_(replaced))
+                )
             conn.execute(
                 sqlalchemy.insert(user),
                 [

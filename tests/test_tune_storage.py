@@ -191,6 +191,8 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
         trial.report(2.5, 0)
         trial.report(float("inf"), 1)  # stored as a flag, read back as inf
         same(trial)
+        storage.set_trial_intermediate_value(trial._trial_id, 0, 1.25)  # replaces a report
+        same(trial)
         before = reads.n
         told = study.tell(trial, 1.0 + number if state == TrialState.COMPLETE else None, state)
         assert reads.n == before  # neither the check nor the returned trial read it back

@@ -503,14 +503,44 @@ class WorkerCachedStorage(_CachedStorage):
     ) -> None:
         from optuna.storages._rdb import models
 
+        with self._lock:
+            new = trial_id in self._own and step not in self._cached(trial_id).intermediate_values
         with self._mirror_on_success(trial_id):
-            super().set_trial_intermediate_value(trial_id, step, intermediate_value)
+            if new:  # a report of this worker's trial at a new step (racing: each run)
+                self._insert_report(trial_id, step, intermediate_value)
+            else:
+                super().set_trial_intermediate_value(trial_id, step, intermediate_value)
         m = models.TrialIntermediateValueModel
         value = m.stored_repr_to_intermediate_value(
             *m.intermediate_value_to_stored_repr(intermediate_value)
         )
         with self._lock:
             self._change(trial_id, lambda t: t.intermediate_values.__setitem__(step, value))
+
+    def _insert_report(self, trial_id: int, step: int, intermediate_value: float) -> None:
+        """The row of ``RDBStorage.set_trial_intermediate_value`` at a step the trial
+        has none of (the mirror knows), with Optuna's check, in one transaction
+        of two statements (the ORM session reads the trial and looks for the row)."""
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t, m = models.TrialModel, models.TrialIntermediateValueModel
+        stored, kind = m.intermediate_value_to_stored_repr(intermediate_value)
+        with self._backend.engine.begin() as conn:
+            state = conn.execute(
+                sqlalchemy.select(t.state).where(t.trial_id == trial_id)
+            ).scalar_one_or_none()
+            if state is None:
+                raise KeyError(models.NOT_FOUND_MSG)
+            self._backend.check_trial_is_updatable(trial_id, state)
+            conn.execute(
+                sqlalchemy.insert(m).values(
+                    trial_id=trial_id,
+                    step=step,
+                    intermediate_value=stored,
+                    intermediate_value_type=kind,
+                )
+            )
 
     def set_trial_state_values(
         self, trial_id: int, state: TrialState, values: Sequence[float] | None = None

@@ -209,8 +209,8 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
     same(queued)
 
 
-def test_the_worker_cache_reads_other_workers_trials_as_optuna_does(tmp_path):
-    mine, storage, _ = _worker_cache(tmp_path)
+def test_the_worker_cache_reads_other_workers_trials_as_optuna_does(tmp_path, monkeypatch):
+    mine, storage, backend = _worker_cache(tmp_path)
     theirs, _, _ = _worker_cache(tmp_path, seed=2)  # another worker
     reference = open_storage(_target(tmp_path, "sqlite"))
     sid = mine._study_id
@@ -227,6 +227,26 @@ def test_the_worker_cache_reads_other_workers_trials_as_optuna_does(tmp_path):
     mine.tell(own, 2.0)
     assert storage.get_all_trials(sid) == reference.get_all_trials(sid)
     assert storage.get_trial(other._trial_id) == reference.get_trial(other._trial_id)
+    # waiting trials: listed once, then only their state is looked at, until popped
+    for a in (0.5, 1.5, 2.5):
+        mine.enqueue_trial({"a": a}, user_attrs={"tags": ("x", 1)})
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)  # read (tags: a list)
+    reads = _Reads(monkeypatch, backend)
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)
+    assert reads.n == 0  # still waiting: not read again
+    taken = theirs.ask()  # another worker pops the first
+    assert taken.suggest_float("a", 0.0, 3.0) == 0.5
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)  # seen running
+    popped = mine.ask()  # this worker pops the second, which is then its own
+    assert popped.suggest_float("a", 0.0, 3.0) == 1.5
+    assert storage.get_trial(popped._trial_id) == reference.get_trial(popped._trial_id)
+    assert storage._stored_state(taken._trial_id) == TrialState.RUNNING
+    # another worker's: Optuna's path, which says it is running already
+    assert storage.set_trial_state_values(taken._trial_id, TrialState.RUNNING) is False
+    mine.tell(popped, 3.0)
+    theirs.tell(taken, 4.0)
+    assert storage.get_all_trials(sid) == reference.get_all_trials(sid)
+    assert [t.state for t in storage.get_all_trials(sid)][-1] == TrialState.WAITING
 
 
 _FAIL_AS_STALE = """

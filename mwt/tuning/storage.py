@@ -326,6 +326,8 @@ class WorkerCachedStorage(_CachedStorage):
         self._none_waiting = False
         #: ids of the trials whose cached FrozenTrial is the mirror of this worker's writes
         self._own: set[int] = set()
+        #: ids of the waiting trials cached as read from the database
+        self._read_waiting: set[int] = set()
         self._mirrors = _mirrorable(backend)
 
     def none_waiting(self) -> None:
@@ -378,17 +380,17 @@ class WorkerCachedStorage(_CachedStorage):
             rows = self._stored_states(
                 study_id, {i for i in study.unfinished_trial_ids if i <= last}, last
             )
-            need = {
-                i
-                for i, state in rows.items()
-                if i not in self._own or self._cached(i).state != state
-            }
+            need = {i for i, state in rows.items() if not self._current(i, state)}
             read: list[FrozenTrial] = []
             if need:  # the ids asked for, and trials created since the light query
                 for t in self._backend._get_trials(study_id, None, need, max(need)):
                     if t._trial_id in self._own and self._cached(t._trial_id).state == t.state:
                         continue  # created since by this worker: the mirror is newer
                     self._own.discard(t._trial_id)
+                    if t.state == TrialState.WAITING:
+                        self._read_waiting.add(t._trial_id)
+                    else:
+                        self._read_waiting.discard(t._trial_id)
                     read.append(t)
                     rows[t._trial_id] = t.state
             self._add_trials_to_cache(study_id, read)
@@ -562,11 +564,14 @@ class WorkerCachedStorage(_CachedStorage):
             with self._lock:
                 self._change(trial_id, finish)
             return True
+        if state == TrialState.RUNNING and values is None and self._mirrors:
+            with self._lock:
+                listed = trial_id in self._read_waiting  # cached as it is in the database
+            if listed:  # Study.ask popping a waiting trial it has just listed
+                return self._pop(trial_id)
         with self._mirror_on_success(trial_id):
             done = super().set_trial_state_values(trial_id, state, values)
-        if state == TrialState.RUNNING and done and self._mirrors:  # a waiting trial popped
-            self._mirror_popped(trial_id)
-        elif not done:  # a conflict: the database decides
+        if not done:  # a conflict: the database decides
             with self._lock:
                 self._own.discard(trial_id)
         return done
@@ -706,17 +711,62 @@ class WorkerCachedStorage(_CachedStorage):
                 self._own.discard(trial_id)
             raise
 
-    def _mirror_popped(self, trial_id: int) -> None:
-        """A waiting trial this worker set running: read it once (``Trial`` would),
-        then mirror it."""
-        trial = self._backend.get_trial(trial_id)
+    def _current(self, trial_id: int, state: TrialState) -> bool:
+        """Whether the cached trial is what the database holds, given its stored
+        state: an own trial in the state mirrored, or a waiting trial still
+        waiting (nothing writes to a waiting trial but the worker that pops
+        it, and popping changes its state; Optuna re-reads it at every look)."""
+        if trial_id in self._own:
+            return self._cached(trial_id).state == state
+        return state == TrialState.WAITING and trial_id in self._read_waiting
+
+    def _pop(self, trial_id: int) -> bool:
+        """``RDBStorage.set_trial_state_values(trial_id, RUNNING)`` of a waiting trial,
+        as one conditional update (running from now if it is still waiting; False
+        if another worker took it; Optuna's ``UpdateFinishedTrialError`` if it is
+        finished); the popped trial is then mirrored from the cached waiting one."""
+        import types
+        from datetime import datetime
+
+        import sqlalchemy
+        from optuna.storages._rdb import models
+
+        t = models.TrialModel
+        row = types.SimpleNamespace()
+        vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
+        with self._backend.engine.begin() as conn:
+            popped = conn.execute(
+                sqlalchemy.update(t)
+                .where(t.trial_id == trial_id, t.state == TrialState.WAITING)
+                .values(
+                    {t.state: TrialState.RUNNING, t._datetime_start_utc: row._datetime_start_utc}
+                )
+            ).rowcount
+            if not popped:
+                found = conn.execute(
+                    sqlalchemy.select(t.state).where(t.trial_id == trial_id)
+                ).scalar_one_or_none()
+                if found is None:
+                    raise KeyError(models.NOT_FOUND_MSG)
+                self._backend.check_trial_is_updatable(trial_id, found)
+                return False  # running: another worker popped it
+            if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
+                row._datetime_start_utc = conn.execute(
+                    sqlalchemy.select(t._datetime_start_utc).where(t.trial_id == trial_id)
+                ).scalar_one()
+        started = vars(t)["datetime_start"].fget(row)
         with self._lock:
-            where = self._trial_id_to_study_id_and_number.get(trial_id)
-            if where is None or trial.state != TrialState.RUNNING:
-                return
-            self._add_trials_to_cache(where[0], [trial])
-            self._own.add(trial_id)
-            self._fresh = trial_id
+            if trial_id in self._read_waiting:  # the cached trial is the waiting one
+                self._read_waiting.discard(trial_id)
+                self._own.add(trial_id)
+
+                def start(trial: FrozenTrial) -> None:
+                    trial.state = TrialState.RUNNING
+                    trial.datetime_start = started
+
+                self._change(trial_id, start)
+                self._fresh = trial_id  # Trial.__init__ reads it next
+        return True
 
     def _stored_state(self, trial_id: int) -> TrialState | None:
         import sqlalchemy

@@ -431,36 +431,21 @@ class WorkerCachedStorage(_CachedStorage):
         import types
         from datetime import datetime
 
-        import sqlalchemy
         from optuna.storages._rdb import models
 
-        t, s = models.TrialModel, models.StudyModel
+        t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
         with self._backend.engine.begin() as conn:
-            study = sqlalchemy.select(s.study_id).where(s.study_id == study_id).with_for_update()
-            if conn.execute(study).first() is None:
+            if conn.execute(sql.study_for_update, {"sid": study_id}).first() is None:
                 raise KeyError(models.NOT_FOUND_MSG)
             trial_id = conn.execute(
-                sqlalchemy.insert(t).values(
-                    {
-                        t.study_id: study_id,
-                        t.number: None,
-                        t.state: TrialState.RUNNING,
-                        t._datetime_start_utc: row._datetime_start_utc,
-                    }
-                )
+                sql.insert_trial, {"p_sid": study_id, "p_when": row._datetime_start_utc}
             ).inserted_primary_key[0]
-            number = conn.execute(
-                sqlalchemy.select(sqlalchemy.func.count(t.trial_id)).where(
-                    t.study_id == study_id, t.trial_id < trial_id
-                )
-            ).scalar_one()
-            conn.execute(sqlalchemy.update(t).where(t.trial_id == trial_id).values(number=number))
+            number = conn.execute(sql.count_before, {"sid": study_id, "tid": trial_id}).scalar_one()
+            conn.execute(sql.number, {"tid": trial_id, "p_number": number})
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
-                row._datetime_start_utc = conn.execute(
-                    sqlalchemy.select(t._datetime_start_utc).where(t.trial_id == trial_id)
-                ).scalar_one()
+                row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         return FrozenTrial(
             number=int(number),
             state=TrialState.RUNNING,
@@ -523,25 +508,23 @@ class WorkerCachedStorage(_CachedStorage):
         """The row of ``RDBStorage.set_trial_intermediate_value`` at a step the trial
         has none of (the mirror knows), with Optuna's check, in one transaction
         of two statements (the ORM session reads the trial and looks for the row)."""
-        import sqlalchemy
         from optuna.storages._rdb import models
 
-        t, m = models.TrialModel, models.TrialIntermediateValueModel
+        m, sql = models.TrialIntermediateValueModel, _sql()
         stored, kind = m.intermediate_value_to_stored_repr(intermediate_value)
         with self._backend.engine.begin() as conn:
-            state = conn.execute(
-                sqlalchemy.select(t.state).where(t.trial_id == trial_id)
-            ).scalar_one_or_none()
+            state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
             if state is None:
                 raise KeyError(models.NOT_FOUND_MSG)
             self._backend.check_trial_is_updatable(trial_id, state)
             conn.execute(
-                sqlalchemy.insert(m).values(
-                    trial_id=trial_id,
-                    step=step,
-                    intermediate_value=stored,
-                    intermediate_value_type=kind,
-                )
+                sql.insert_report,
+                {
+                    "trial_id": trial_id,
+                    "step": step,
+                    "intermediate_value": stored,
+                    "intermediate_value_type": kind,
+                },
             )
 
     def set_trial_state_values(
@@ -592,23 +575,18 @@ class WorkerCachedStorage(_CachedStorage):
         import types
         from datetime import datetime
 
-        import sqlalchemy
         from optuna.storages._rdb import models
 
-        t, v = models.TrialModel, models.TrialValueModel
+        t, v, sql = models.TrialModel, models.TrialValueModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_complete"].fset(row, datetime.now())  # the model's UTC conversion
-        finished = [s for s in TrialState if s.is_finished()]
         with self._backend.engine.begin() as conn:
             updated = conn.execute(
-                sqlalchemy.update(t)
-                .where(t.trial_id == trial_id, t.state.not_in(finished))
-                .values({t.state: state, t._datetime_complete_utc: row._datetime_complete_utc})
+                sql.finish,
+                {"tid": trial_id, "p_state": state, "p_when": row._datetime_complete_utc},
             ).rowcount
             if not updated:  # no such trial, or finished by another worker
-                found = conn.execute(
-                    sqlalchemy.select(t.state).where(t.trial_id == trial_id)
-                ).scalar_one_or_none()
+                found = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
                 if found is None:
                     raise KeyError(models.NOT_FOUND_MSG)
                 self._backend.check_trial_is_updatable(trial_id, found)
@@ -617,11 +595,9 @@ class WorkerCachedStorage(_CachedStorage):
             if values is not None:
                 reprs = [v.value_to_stored_repr(x) for x in values]
                 if had_values:
-                    conn.execute(
-                        sqlalchemy.delete(v).where(v.trial_id == trial_id, v.objective < len(reprs))
-                    )
+                    conn.execute(sql.delete_values, {"tid": trial_id, "n": len(reprs)})
                 conn.execute(
-                    sqlalchemy.insert(v),
+                    sql.insert_values,
                     [
                         {"trial_id": trial_id, "objective": i, "value": x, "value_type": kind}
                         for i, (x, kind) in enumerate(reprs)
@@ -630,7 +606,7 @@ class WorkerCachedStorage(_CachedStorage):
                 stored = [v.stored_repr_to_value(x, kind) for x, kind in reprs]
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
                 row._datetime_complete_utc = conn.execute(
-                    sqlalchemy.select(t._datetime_complete_utc).where(t.trial_id == trial_id)
+                    sql.completed, {"tid": trial_id}
                 ).scalar_one()
         return stored, _local_time(row)  # SQLite keeps the microseconds
 
@@ -644,15 +620,10 @@ class WorkerCachedStorage(_CachedStorage):
         beats = getattr(models, "TrialHeartbeatModel", None)
         if beats is None or not hasattr(backend, "engine"):
             return super().record_heartbeat(trial_id)
-        import sqlalchemy
-
-        now = sqlalchemy.func.current_timestamp()
+        sql = _sql()
         with backend.engine.begin() as conn:
-            found = conn.execute(
-                sqlalchemy.update(beats).where(beats.trial_id == trial_id).values(heartbeat=now)
-            ).rowcount
-            if not found:
-                conn.execute(sqlalchemy.insert(beats).values(trial_id=trial_id, heartbeat=now))
+            if not conn.execute(sql.beat, {"tid": trial_id}).rowcount:
+                conn.execute(sql.first_beat, {"p_tid": trial_id})
 
     # -- the mirror (callers hold self._lock unless said) -------------------------------
 
@@ -728,32 +699,23 @@ class WorkerCachedStorage(_CachedStorage):
         import types
         from datetime import datetime
 
-        import sqlalchemy
         from optuna.storages._rdb import models
 
-        t = models.TrialModel
+        t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
         with self._backend.engine.begin() as conn:
             popped = conn.execute(
-                sqlalchemy.update(t)
-                .where(t.trial_id == trial_id, t.state == TrialState.WAITING)
-                .values(
-                    {t.state: TrialState.RUNNING, t._datetime_start_utc: row._datetime_start_utc}
-                )
+                sql.pop, {"tid": trial_id, "p_when": row._datetime_start_utc}
             ).rowcount
             if not popped:
-                found = conn.execute(
-                    sqlalchemy.select(t.state).where(t.trial_id == trial_id)
-                ).scalar_one_or_none()
+                found = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
                 if found is None:
                     raise KeyError(models.NOT_FOUND_MSG)
                 self._backend.check_trial_is_updatable(trial_id, found)
                 return False  # running: another worker popped it
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
-                row._datetime_start_utc = conn.execute(
-                    sqlalchemy.select(t._datetime_start_utc).where(t.trial_id == trial_id)
-                ).scalar_one()
+                row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         started = vars(t)["datetime_start"].fget(row)
         with self._lock:
             if trial_id in self._read_waiting:  # the cached trial is the waiting one
@@ -769,36 +731,85 @@ class WorkerCachedStorage(_CachedStorage):
         return True
 
     def _stored_state(self, trial_id: int) -> TrialState | None:
-        import sqlalchemy
-        from optuna.storages._rdb import models
-
-        t = models.TrialModel
         with self._backend.engine.connect() as conn:
-            return conn.execute(
-                sqlalchemy.select(t.state).where(t.trial_id == trial_id)
-            ).scalar_one_or_none()
+            return conn.execute(_sql().state, {"tid": trial_id}).scalar_one_or_none()
 
     def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
         """The states of the study's trials with an id in ``ids`` or above ``above``
         (Optuna's condition for re-reading), in one query (KeyError: no such study)."""
-        import sqlalchemy
         from optuna.storages._rdb import models
 
-        t, s = models.TrialModel, models.StudyModel
-        cond = t.trial_id > above
-        if ids:
-            cond = sqlalchemy.or_(t.trial_id.in_(sorted(ids)), cond)
-        query = (
-            sqlalchemy.select(s.study_id, t.trial_id, t.state)
-            .select_from(s)
-            .outerjoin(t, sqlalchemy.and_(t.study_id == s.study_id, cond))
-            .where(s.study_id == study_id)
-        )
+        sql = _sql()
         with self._backend.engine.connect() as conn:
-            rows = conn.execute(query).all()
+            if ids:
+                args = {"sid": study_id, "above": above, "ids": sorted(ids)}
+                rows = conn.execute(sql.listing_ids, args).all()
+            else:
+                rows = conn.execute(sql.listing, {"sid": study_id, "above": above}).all()
         if not rows:
             raise KeyError(models.NOT_FOUND_MSG)  # as Optuna's read of the study
         return {int(i): TrialState[state.name] for _, i, state in rows if i is not None}
+
+
+@functools.cache
+def _sql() -> Any:
+    """The SQLAlchemy Core statements of the worker's cache, built once with bound
+    parameters (building a statement costs about 0.1 ms, more than running it
+    on SQLite)."""
+    import types
+
+    import sqlalchemy as sa
+    from optuna.storages._rdb import models as m
+
+    t, s, p = m.TrialModel, m.StudyModel, sa.bindparam
+    finished = [state for state in TrialState if state.is_finished()]
+
+    def listing(cond: Any) -> Any:
+        return (
+            sa.select(s.study_id, t.trial_id, t.state)
+            .select_from(s)
+            .outerjoin(t, sa.and_(t.study_id == s.study_id, cond))
+            .where(s.study_id == p("sid"))
+        )
+
+    v, beats = m.TrialValueModel, m.TrialHeartbeatModel
+    return types.SimpleNamespace(
+        study_for_update=sa.select(s.study_id).where(s.study_id == p("sid")).with_for_update(),
+        insert_trial=sa.insert(t).values(
+            {
+                t.study_id: p("p_sid"),
+                t.number: None,
+                t.state: TrialState.RUNNING,
+                t._datetime_start_utc: p("p_when"),
+            }
+        ),
+        count_before=sa.select(sa.func.count(t.trial_id)).where(
+            t.study_id == p("sid"), t.trial_id < p("tid")
+        ),
+        number=sa.update(t).where(t.trial_id == p("tid")).values({t.number: p("p_number")}),
+        state=sa.select(t.state).where(t.trial_id == p("tid")),
+        started=sa.select(t._datetime_start_utc).where(t.trial_id == p("tid")),
+        completed=sa.select(t._datetime_complete_utc).where(t.trial_id == p("tid")),
+        finish=sa.update(t)
+        .where(t.trial_id == p("tid"), t.state.not_in(finished))
+        .values({t.state: p("p_state"), t._datetime_complete_utc: p("p_when")}),
+        pop=sa.update(t)
+        .where(t.trial_id == p("tid"), t.state == TrialState.WAITING)
+        .values({t.state: TrialState.RUNNING, t._datetime_start_utc: p("p_when")}),
+        delete_values=sa.delete(v).where(v.trial_id == p("tid"), v.objective < p("n")),
+        insert_values=sa.insert(v),
+        insert_report=sa.insert(m.TrialIntermediateValueModel),
+        listing=listing(t.trial_id > p("above")),
+        listing_ids=listing(
+            sa.or_(t.trial_id.in_(p("ids", expanding=True)), t.trial_id > p("above"))
+        ),
+        beat=sa.update(beats)
+        .where(beats.trial_id == p("tid"))
+        .values(heartbeat=sa.func.current_timestamp()),
+        first_beat=sa.insert(beats).values(
+            trial_id=p("p_tid"), heartbeat=sa.func.current_timestamp()
+        ),
+    )
 
 
 def _as_read(value: Any) -> Any:
@@ -818,6 +829,7 @@ def _mirrorable(backend: Any) -> bool:
         hasattr(backend, "engine")
         and hasattr(backend, "_get_trials")
         and hasattr(models, "NOT_FOUND_MSG")
+        and hasattr(models, "TrialHeartbeatModel")
         and all(hasattr(models, m) for m in ("TrialModel", "StudyModel", "TrialValueModel"))
         and hasattr(models.TrialIntermediateValueModel, "stored_repr_to_intermediate_value")
         and all(hasattr(models.TrialModel, f"_datetime_{w}_utc") for w in ("start", "complete"))
@@ -849,16 +861,11 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
     """
     backend = rdb_backend(study._storage)
     if backend is not None and hasattr(backend, "engine") and fast_paths():
-        import sqlalchemy
-        from optuna.storages._rdb import models
-
-        query = (
-            sqlalchemy.select(models.TrialModel.state, sqlalchemy.func.count())
-            .where(models.TrialModel.study_id == study._study_id)
-            .group_by(models.TrialModel.state)
-        )
+        query = _rows_sql().states
         with backend.engine.connect() as conn:
-            return {TrialState[s.name]: int(n) for s, n in conn.execute(query)}
+            return {
+                TrialState[s.name]: int(n) for s, n in conn.execute(query, {"sid": study._study_id})
+            }
     out: dict[TrialState, int] = {}
     for t in study.get_trials(deepcopy=False):
         out[t.state] = out.get(t.state, 0) + 1
@@ -1050,11 +1057,10 @@ def _write_rows(
     from optuna import distributions
     from optuna.storages._rdb import models
 
-    trials, rows, user = models.TrialModel, models.TrialParamModel, models.TrialUserAttributeModel
+    trials, rows = models.TrialModel, models.TrialParamModel
+    sql = _rows_sql()
     with backend.engine.begin() as conn:
-        found = conn.execute(
-            sqlalchemy.select(trials.state, trials.study_id).where(trials.trial_id == trial_id)
-        ).one_or_none()
+        found = conn.execute(sql.trial, {"tid": trial_id}).one_or_none()
         if found is None:
             raise KeyError(f"No trial with trial_id {trial_id} exists.")
         backend.check_trial_is_updatable(trial_id, TrialState[found.state.name])
@@ -1081,20 +1087,38 @@ def _write_rows(
                 }
             )
         if new:
-            conn.execute(sqlalchemy.insert(rows), new)
+            conn.execute(sql.insert_params, new)
         if attrs:
             replaced = [k for k in attrs if fresh is None or k not in fresh]
             if replaced:
-                conn.execute(
-                    sqlalchemy.delete(user).where(user.trial_id == trial_id, user.key.in_(replaced))
-                )
+                conn.execute(sql.delete_attrs, {"tid": trial_id, "keys": replaced})
             conn.execute(
-                sqlalchemy.insert(user),
+                sql.insert_attrs,
                 [
                     {"trial_id": trial_id, "key": k, "value_json": json.dumps(v)}
                     for k, v in attrs.items()
                 ],
             )
+
+
+@functools.cache
+def _rows_sql() -> Any:
+    """The Core statements of :func:`_write_rows` and :func:`trial_states`, built once."""
+    import types
+
+    import sqlalchemy as sa
+    from optuna.storages._rdb import models as m
+
+    t, user, p = m.TrialModel, m.TrialUserAttributeModel, sa.bindparam
+    return types.SimpleNamespace(
+        states=sa.select(t.state, sa.func.count()).where(t.study_id == p("sid")).group_by(t.state),
+        trial=sa.select(t.state, t.study_id).where(t.trial_id == p("tid")),
+        insert_params=sa.insert(m.TrialParamModel),
+        delete_attrs=sa.delete(user).where(
+            user.trial_id == p("tid"), user.key.in_(p("keys", expanding=True))
+        ),
+        insert_attrs=sa.insert(user),
+    )
 
 
 def fail_stale_trials(study: optuna.Study) -> None:

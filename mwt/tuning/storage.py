@@ -299,25 +299,35 @@ class WorkerCachedStorage(_CachedStorage):
     running trial is written only by the worker running it (its parameters,
     attributes, reports, state); another worker only ever fails it, when its
     heartbeat is stale. So the trials this storage creates (or pops from the
-    waiting ones) are *own*: every write to one goes to the database as
-    Optuna writes it, with its checks, and, once it succeeds, into the cached
-    trial too, converted as a read-back would convert it (JSON attribute
-    values, distributions, stored floats; the completion time is read from
-    the row). An own trial is then never read back in full: a read of it
-    looks at its state only (one light query) and answers from the mirror if
-    the state is the one mirrored, else reads it as Optuna does and stops
-    mirroring it (a trial failed as stale by another worker: ``Study.tell``
-    refuses it as on Optuna's path). Listing the trials looks up the ids and
-    states of the trials Optuna would re-read in one light query, and reads
-    in full only those that are not own (new or unfinished trials of other
-    workers: the constant liar needs their parameters) or whose state
-    changed; with one worker, none.
+    waiting ones) are *own*: every write to one goes to the database with
+    Optuna's rows and checks, and, once it succeeds, into the cached trial
+    too, converted as a read-back would convert it (JSON attribute values,
+    distributions, stored floats, the times as the row keeps them). An own
+    trial is then never read back in full: a read of it looks at its state
+    only (one light query) and answers from the mirror if the state is the
+    one mirrored, else reads it as Optuna does and stops mirroring it (a
+    trial failed as stale by another worker: ``Study.tell`` refuses it as on
+    Optuna's path). Listing the trials looks up the ids and states of the
+    trials Optuna would re-read in one light query, and reads in full only
+    those that are new, or unfinished trials of other workers (the constant
+    liar needs their parameters), or whose state changed; a waiting trial is
+    read once (nothing writes to it until a worker pops it, which changes its
+    state). With one worker and sampled settings, nothing is read in full.
+
+    **The writes** of the hot path are SQLAlchemy Core statements, built once
+    (the ORM session reads a row before it writes it): creating the trial
+    (Optuna's insert and numbering), popping a waiting one, a report at a new
+    step, and finishing the trial (state and completion time set only if it
+    is not finished, else Optuna's ``UpdateFinishedTrialError``; its value
+    rows). Parameters and attributes go through :func:`one_transaction` and
+    :func:`set_user_attrs`, anything else through Optuna's own calls. Any
+    failed write stops the mirroring of that trial (the database decides).
 
     The mirror assumes what mwt guarantees: nothing but the trial's worker
-    writes to a running trial except to finish it. A write by another
-    process to an attribute of a running trial that is not its state is not
-    seen by this worker until the trial is finished (then Optuna's cache
-    keeps what it reads once).
+    writes to a running trial except to finish it, and nothing writes to a
+    waiting trial but the worker popping it. A write by another process to
+    an attribute of such a trial that is not its state is not seen by this
+    worker (Optuna's cache keeps a finished trial as it has it, for good).
     """
 
     def __init__(self, backend: RDBStorage) -> None:

@@ -13,14 +13,10 @@ import pytest
 from optuna.exceptions import UpdateFinishedTrialError
 from optuna.trial import TrialState
 
-from mwt.tuning.storage import (
-    StorageTarget,
-    one_transaction,
-    open_storage,
-    set_user_attrs,
-    trial_states,
-)
+from mwt.tuning.storage import StorageTarget, open_storage
+from mwt.tuning.trial_writes import one_transaction, set_user_attrs
 from mwt.tuning.worker import quiet_optuna
+from mwt.tuning.worker_cache import trial_states
 
 KINDS = ["sqlite", "journal"]
 
@@ -152,7 +148,7 @@ class _Reads:
 
 def _worker_cache(tmp_path: Path, seed: int = 1) -> tuple[optuna.Study, Any, Any]:
     """A study on a WorkerCachedStorage over a fresh RDBStorage, with mwt's TPE."""
-    from mwt.tuning.storage import WorkerCachedStorage
+    from mwt.tuning.worker_cache import WorkerCachedStorage
 
     quiet_optuna()
     backend = open_storage(_target(tmp_path, "sqlite"))
@@ -270,8 +266,8 @@ def test_a_trial_failed_as_stale_by_another_process_is_refused_as_optuna_refuses
     import sqlalchemy
     from optuna.storages._rdb import models
 
-    from mwt.tuning.storage import WorkerCachedStorage
     from mwt.tuning.worker import tell
+    from mwt.tuning.worker_cache import WorkerCachedStorage
 
     if not fast:
         monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
@@ -313,7 +309,7 @@ def test_a_trial_failed_as_stale_by_another_process_is_refused_as_optuna_refuses
 
 
 def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):
-    from mwt.tuning.storage import WorkerCachedStorage
+    from mwt.tuning.worker_cache import WorkerCachedStorage
 
     quiet_optuna()
     storage = WorkerCachedStorage(open_storage(_target(tmp_path, "sqlite")))  # type: ignore[arg-type]
@@ -364,7 +360,7 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
     import sqlalchemy
     from optuna.storages._rdb import models
 
-    from mwt.tuning.storage import WorkerCachedStorage
+    from mwt.tuning.worker_cache import WorkerCachedStorage
 
     quiet_optuna()
     backend = open_storage(_target(tmp_path, "sqlite"))
@@ -395,16 +391,16 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
 def test_the_fast_paths_are_off_for_an_untested_optuna_and_the_public_calls_store_the_same(
     tmp_path, monkeypatch, how
 ):
-    from mwt.tuning import storage as storage_module
+    from mwt.tuning import trial_writes, worker_cache
 
-    assert storage_module.fast_paths()  # the pinned release (constraints.txt) is a tested one
+    assert worker_cache.fast_paths()  # the pinned release (constraints.txt) is a tested one
     if how == "env":
         monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
     else:
         monkeypatch.setattr(optuna, "__version__", "5.99.0")
-    assert not storage_module.fast_paths()
+    assert not worker_cache.fast_paths()
     study = _study(tmp_path, "sqlite")
-    assert storage_module._writer(study._storage) is None
+    assert trial_writes._writer(study._storage) is None
     study.enqueue_trial(SETTING)
     trial = study.ask()
     with one_transaction(trial, {"worker": "w1"}):

@@ -6,6 +6,8 @@
 - :mod:`mwt.tuning.racing`: the objective (runs raced over instance x seed, stored);
 - :mod:`mwt.tuning.worker`: the ask/tell loop of one worker (exact n_trials, heartbeat);
 - :mod:`mwt.tuning.storage`: SQLite / journal / RDB storages and the trial lock;
+- :mod:`mwt.tuning.worker_cache`: the worker's cache of an RDB storage (its own trials mirrored);
+- :mod:`mwt.tuning.trial_writes`: a trial's parameters and attributes in one round trip;
 - :mod:`mwt.tuning.samplers`: samplers and pruners;
 - :mod:`mwt.tuning.task`: one launch (workers, progress, outputs);
 - :mod:`mwt.tuning.outputs`: tuned solver config, report and plots;

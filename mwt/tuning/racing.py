@@ -32,7 +32,7 @@ from mwt.store.files import RunStore
 from mwt.tuning.samplers import reports_each_run
 from mwt.tuning.setup import TuneSetup
 from mwt.tuning.space import TuneConfigError
-from mwt.tuning.storage import one_transaction, set_user_attrs
+from mwt.tuning.trial_writes import one_transaction, set_user_attrs
 
 #: The part name of the tuning runs' records (their key does not depend on it).
 PART = "tune"

@@ -37,15 +37,8 @@ from mwt.solvers.cache import instance_cache
 from mwt.tuning.racing import Race, TrialError
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
-from mwt.tuning.storage import (
-    TrialLock,
-    WorkerCachedStorage,
-    fail_stale_trials,
-    fast_paths,
-    heartbeat,
-    open_storage,
-    trial_states,
-)
+from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+from mwt.tuning.worker_cache import WorkerCachedStorage, fast_paths, trial_states
 
 log = logging.getLogger(__name__)
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import sys
 import time
 import warnings
@@ -137,13 +138,21 @@ def run_worker(
     report = WorkerReport()
     failures = 0
     cpu0 = time.process_time()
+    # A trial is stale only after its grace period (by default two heartbeat
+    # intervals) without a beat, so looking for stale trials once per interval
+    # finds each at most one interval later than looking before every ask would
+    # (a dead worker's trial keeps counting, so the others wait meanwhile).
+    stale_every = float(setup.storage.heartbeat_interval)
+    stale_looked = -math.inf
     # Every trial cycles over all training instances: keep all their precomputations
     # (else each run of a short budget would rebuild its instance).
     with instance_cache([setup.solver.name], setup.cache_size):
         while True:
             with lock.held():
                 c = counts(study)
-                if c.running:  # a stale trial is a running one: else there is nothing to fail
+                # a stale trial is a running one: else there is nothing to fail
+                if c.running and time.monotonic() - stale_looked >= stale_every:
+                    stale_looked = time.monotonic()
                     fail_stale_trials(study)
                     c = counts(study)
                 trial = None

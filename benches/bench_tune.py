@@ -14,7 +14,11 @@ enqueued ones, with the journal storage and with the shipped Wilcoxon racing
 (a report and a pruning check after every run).
 
 - trials per minute: over the span from the first trial's start to the last
-  trial's end (steady state), and over the whole command (start-up and
+  trial's end; in steady state, the sum over the workers of each one's
+  trials per minute over its own span (the study's span also holds its
+  tail, when one worker runs the last trial and the other has nothing left:
+  up to one trial of an idle core, a large share of 12 trials, a small one
+  of a real study's hundreds); and over the whole command (start-up and
   outputs included);
 - overhead, everything but the solver's time (the solver's time includes the
   per-instance precomputation), two ways:
@@ -152,18 +156,42 @@ def _measure(
     span = (end - start).total_seconds()
     runs = load_runs(name, base=base)
     solver = float(runs["solver_seconds"].sum())
+    busy = _busy(done)
     return {
         "wall": wall,
         "span": span,
         "tpm": 60.0 * len(done) / span,
+        "tpm_steady": sum(60.0 * n / b for n, b in busy),
         "tpm_wall": 60.0 * len(done) / wall,
         "overhead": 1.0 - solver / (workers * span),
+        "overhead_steady": 1.0 - solver / sum(b for _, b in busy),
         "cpu_overhead": 1.0 - solver_cpu / cpu,
         "work": float(runs["cpu_seconds"].sum()),
         "runs": float(len(runs)),
         "steal": stolen,
         "load": max(load0, os.getloadavg()[0]),
     }
+
+
+def _busy(done: list[Any]) -> list[tuple[int, float]]:
+    """Per worker (the trials' ``worker`` attribute): its trials and the seconds
+    from its first trial's start to its last trial's end.
+
+    The sum of the workers' rates is the study's rate in steady state: the
+    span of the whole study also holds its tail, where one worker has taken
+    the last trial and the other has nothing left (up to a trial's time of
+    one idle core, a large share of a 12-trial study, a small one of the
+    hundreds of trials of a real one).
+    """
+    by: dict[str, list[Any]] = {}
+    for t in done:
+        by.setdefault(str(t.user_attrs.get("worker")), []).append(t)
+    out = []
+    for ts in by.values():
+        start = min(t.datetime_start for t in ts)
+        end = max(t.datetime_complete for t in ts)
+        out.append((len(ts), (end - start).total_seconds()))
+    return out
 
 
 def rows_for(quick: bool, repeats: int) -> list[dict]:
@@ -224,6 +252,26 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
     rows.append(
         row("the same, median over repetitions, corrected by the runs' CPU seconds", corrected, "x")
     )
+    steady = {w: max(v, key=lambda m: m["tpm_steady"]) for w, v in got.items()}
+    rows.append(
+        row(
+            "2 worker(s), SQLite: trials/min in steady state, the sum of each worker's "
+            "trials / (its first trial's start to its last trial's end), without the "
+            f"study's tail (best of {repeats}: {each(got[2], 'tpm_steady', '{:.1f}')})",
+            steady[2]["tpm_steady"],
+            "trials/min",
+        )
+    )
+    speedup_steady = steady[2]["tpm_steady"] / steady[1]["tpm_steady"]
+    rows.append(
+        row(
+            "speed-up of 2 workers in steady state (the rate a study of many trials has)",
+            speedup_steady,
+            "x",
+            ">= 1.8",
+            (speedup_steady >= 1.8) if quiet else f"host busy (load {load_before:.1f})",
+        )
+    )
     for w in (1, 2):
         rows.append(
             row(
@@ -241,6 +289,7 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
         ("1 worker, SQLite, the shipped Wilcoxon racing (a report + check per run)", [raced]),
     ]
     for label, ms in cases:
+        steady_label = "2 workers" in label
         m = min(ms, key=lambda m: m["cpu_overhead"])
         rows.append(
             row(
@@ -263,6 +312,20 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
                 (m["overhead"] <= 0.05) if quiet else f"host busy (load {load_before:.1f})",
             )
         )
+        if steady_label:
+            m = min(ms, key=lambda m: m["overhead_steady"])
+            rows.append(
+                row(
+                    f"{label}: overhead, share of the workers' busy time (steady state, "
+                    f"without the tail: {each(ms, 'overhead_steady', '{:.1%}')})",
+                    100.0 * m["overhead_steady"],
+                    "%",
+                    "<= 5",
+                    (m["overhead_steady"] <= 0.05)
+                    if quiet
+                    else f"host busy (load {load_before:.1f})",
+                )
+            )
     return rows
 
 

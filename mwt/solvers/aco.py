@@ -13,7 +13,6 @@ on one instance build it once. :data:`CACHE` keeps the last
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 from typing import Any
 
@@ -173,7 +172,9 @@ def _relations(p: dict[str, Any], weight: str | None, where: str) -> None:
 
 def _run(pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any) -> dict[str, Any]:
     inst = aco_instance(pts, p.candidates, p.start, weight)
-    params = {k: v for k, v in dataclasses.asdict(p).items() if k not in INSTANCE_PARAMS}
+    # vars, not dataclasses.asdict: the fields are scalars, and asdict deep-copies
+    # each of them (~20 us a run)
+    params = {k: v for k, v in vars(p).items() if k not in INSTANCE_PARAMS}
     with progress_callback(progress, desc="aco", unit="cycle") as callback:
         out = inst.run(weight, seed, params, progress=callback)
     out["info"].update(n_candidates=int(inst.n_candidates), n_start_edges=int(inst.n_start_edges))

@@ -8,13 +8,13 @@ import platform
 import socket
 import subprocess
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from mwt.runner.plan import Run
+from mwt import solvers  # (solvers.solve: looked up per run, as tests replace it)
 from mwt.store.records import SCHEMA_VERSION
 
 #: Packages whose versions each record carries (they can change a result or its analysis).
@@ -68,17 +68,31 @@ def git_commit() -> str:
     return sha or "unknown"
 
 
+def start_time() -> str:
+    """Now in UTC as ``datetime.now(UTC).isoformat(timespec="milliseconds")`` writes it
+    (``2026-12-24T02:13:05.042+00:00``), a quarter of its cost: the part up to the
+    seconds is formatted once per second (this runs once per run, right after the
+    previous one, when Python's caches are cold)."""
+    global _second
+    sec, ns = divmod(time.time_ns(), 1_000_000_000)
+    if sec != _second[0]:
+        _second = (sec, time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(sec)))
+    return f"{_second[1]}.{ns // 1_000_000:03d}+00:00"
+
+
+#: (the second, its formatted prefix) of the last :func:`start_time`
+_second: tuple[int, str] = (-1, "")
+
+
 def execute(run: Run, experiment: str) -> dict[str, Any]:
     """Run the solver and build the record; a solver error becomes a failed record."""
-    from mwt.solvers import get_solver, solve
-
-    start = datetime.now(UTC).isoformat(timespec="milliseconds")
+    start = start_time()
     wall0 = time.perf_counter()
     cpu0 = time.process_time()
     rec: dict[str, Any] = {
         "schema": SCHEMA_VERSION,
         "key": run.key,
-        "solver_version": get_solver(run.solver).fingerprint,
+        "solver_version": solvers.get_solver(run.solver).fingerprint,
         "experiment": experiment,
         "part": run.part,
         "status": "failed",
@@ -100,24 +114,24 @@ def execute(run: Run, experiment: str) -> dict[str, Any]:
         "info": {},
     }
     try:
-        res = solve(run.instance, run.solver, weight=run.weight, seed=run.seed, **run.params)
+        res = solvers.solve(run.instance, run.solver, weight=run.weight, seed=run.seed, **run.params)
     except Exception as e:  # a solver error is recorded, not raised
         rec["error"] = f"{type(e).__name__}: {e}"
     else:
-        rec.update(
-            best_weight=float(res.weight),
-            trace={str(k): np.asarray(v) for k, v in res.trace.items()},
-            evaluations=int(res.evaluations),
-            solver_seconds=float(res.seconds),
-            valid=bool(res.valid),
-            problems=list(res.validation.problems),
-            edges=np.asarray(res.edges, dtype=np.int32),
-            info=dict(res.info),
-        )
-        if res.valid:
+        # (assignments to the keys above: the record's key order stays that of the dict)
+        report = res.validation
+        rec["best_weight"] = float(res.weight)
+        rec["trace"] = dict(res.trace)  # arrays already (protocol.checked_trace)
+        rec["evaluations"] = int(res.evaluations)
+        rec["solver_seconds"] = float(res.seconds)
+        rec["valid"] = valid = bool(report.valid)
+        rec["problems"] = list(report.problems)
+        rec["edges"] = np.asarray(res.edges, dtype=np.int32)
+        rec["info"] = dict(res.info)
+        if valid:
             rec["status"] = "ok"
         else:
-            shown = "; ".join(res.validation.problems[:3])
+            shown = "; ".join(report.problems[:3])
             rec["error"] = f"invalid triangulation: {shown}"
     rec["wall_seconds"] = time.perf_counter() - wall0
     rec["cpu_seconds"] = time.process_time() - cpu0

@@ -198,7 +198,19 @@ def _plain(value: Any) -> bool:
     t = type(value)
     if t is dict:
         for k, v in value.items():
-            if type(k) is not str or (type(v) not in _LEAVES and not _plain(v)):
+            if type(k) is not str:
+                return False
+            tv = type(v)
+            if tv in _LEAVES:
+                continue
+            # the record's common values inline (a call each costs more than the test)
+            if tv is float:
+                if v - v != 0.0:  # inf - inf and NaN - NaN are NaN
+                    return False
+            elif tv is np.ndarray:
+                if v.dtype.kind not in "biuf":
+                    return False
+            elif not _plain(v):
                 return False
         return True
     if t is float:
@@ -303,7 +315,9 @@ class RunStore:
         return rec.get("solver_version")
 
     def has(self, key: str) -> bool:
-        return os.path.exists(self._file(key))
+        # os.access, not os.path.exists: a missing record (the common case under a
+        # claim) is a False, not a FileNotFoundError raised and caught
+        return os.access(self._file(key), os.F_OK)
 
     def read(self, path: Path) -> dict[str, Any]:
         """The record in ``path``, migrated to the current schema.
@@ -537,7 +551,9 @@ class RunStore:
 
 
 @functools.cache
+@functools.cache
 def _host() -> str:
+    """The host name in temp file names (once per process: a system call per run else)."""
     return socket.gethostname()
 
 

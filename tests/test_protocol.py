@@ -80,3 +80,17 @@ def _ctrl_c_case(solver: str) -> None:
     assert 0 < r.info["iterations"] < ITERATIONS[solver]
     assert r.info["iterations"] % 10 == 0
     assert len(r.trace["best"]) in (r.info["iterations"], r.info["iterations"] + 1)
+
+
+def test_checked_trace_refuses_a_missing_series_or_unequal_lengths() -> None:
+    from mwt.solvers.protocol import checked_trace
+
+    good = {k: [1, 2, 3] for k in TRACE_SERIES}
+    out = checked_trace({**good, "current": np.arange(3.0)}, "x")
+    assert list(out) == [*TRACE_SERIES, "current"]
+    assert all(type(v) is np.ndarray and len(v) == 3 for v in out.values())
+    assert checked_trace({}, "x") == {}
+    with pytest.raises(ValueError, match=r"x: malformed trace \(missing \['best'\]"):
+        checked_trace({k: v for k, v in good.items() if k != "best"}, "x")
+    with pytest.raises(ValueError, match=r"lengths .*'current': 2"):
+        checked_trace({**good, "current": [1.0, 2.0]}, "x")

@@ -340,3 +340,20 @@ def test_stored_configs_with_other_kinds_null_fields_still_plan(tmp_path):
     assert checked_instance_conf(old)["ids"] == ["LD40-1"]
     with pytest.raises(InstanceConfigError, match="not a field of instance kind 'collection'"):
         checked_instance_conf({**old, "seed": 3})
+
+
+def test_start_time_is_datetime_isoformat_in_milliseconds(monkeypatch):
+    import time
+    from datetime import UTC, datetime
+
+    from mwt.runner import execute
+
+    # the same string as datetime's, including across a second and a day boundary
+    for ns in (1_798_077_599_999_000_000, 1_798_077_600_000_123_456, 1_798_077_600_042_999_999):
+        monkeypatch.setattr(time, "time_ns", lambda ns=ns: ns)
+        want = datetime.fromtimestamp(ns // 1000 / 1e6, UTC).isoformat(timespec="milliseconds")
+        assert execute.start_time() == want
+    monkeypatch.undo()
+    before = datetime.now(UTC).isoformat(timespec="milliseconds")
+    now = execute.start_time()
+    assert before <= now <= datetime.now(UTC).isoformat(timespec="milliseconds")

@@ -336,7 +336,13 @@ def test_records_read_back_the_same_with_either_writer():
     class Colour(enum.Enum):
         RED = 1
 
-    for odd in (2**64, {1: "int key"}, Colour.RED, {"s"}, 1j, float("-inf")):
+    class Float(float):
+        pass
+
+    odds = (2**64, {1: "int key"}, Colour.RED, {"s"}, 1j, float("-inf"), float("nan"), Float(2))
+    # arrays a dict holds directly: numeric ones are plain, the others not
+    odds += (np.array(["a", "b"]), np.array([1, None], dtype=object))
+    for odd in odds:
         other = {**rec, "info": {"odd": odd}}
         assert dumps_bytes(other) == _stdlib_dumps(other), odd
 

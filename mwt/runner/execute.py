@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from mwt.runner.plan import Run
 from mwt import solvers  # (solvers.solve: looked up per run, as tests replace it)
+from mwt.runner.plan import Run
 from mwt.store.records import SCHEMA_VERSION
 
 #: Packages whose versions each record carries (they can change a result or its analysis).
@@ -114,7 +114,9 @@ def execute(run: Run, experiment: str) -> dict[str, Any]:
         "info": {},
     }
     try:
-        res = solvers.solve(run.instance, run.solver, weight=run.weight, seed=run.seed, **run.params)
+        res = solvers.solve(
+            run.instance, run.solver, weight=run.weight, seed=run.seed, **run.params
+        )
     except Exception as e:  # a solver error is recorded, not raised
         rec["error"] = f"{type(e).__name__}: {e}"
     else:

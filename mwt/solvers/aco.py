@@ -175,8 +175,11 @@ def _run(pts: np.ndarray, weight: str, seed: int | None, p: Any, progress: Any) 
     # vars, not dataclasses.asdict: the fields are scalars, and asdict deep-copies
     # each of them (~20 us a run)
     params = {k: v for k, v in vars(p).items() if k not in INSTANCE_PARAMS}
-    with progress_callback(progress, desc="aco", unit="cycle") as callback:
-        out = inst.run(weight, seed, params, progress=callback)
+    if progress is None:  # a tuning or sweep run: no bar to open and close
+        out = inst.run(weight, seed, params, progress=None)
+    else:
+        with progress_callback(progress, desc="aco", unit="cycle") as callback:
+            out = inst.run(weight, seed, params, progress=callback)
     out["info"].update(n_candidates=int(inst.n_candidates), n_start_edges=int(inst.n_start_edges))
     return out
 

@@ -73,8 +73,12 @@ def checked_trace(trace: dict[str, Any], solver: str) -> dict[str, np.ndarray]:
     if not trace:
         return {}
     out = {k: np.asarray(v) for k, v in trace.items()}
-    missing = [k for k in TRACE_SERIES if k not in out]
-    lengths = {k: len(v) for k, v in out.items()}
-    if missing or len(set(lengths.values())) > 1:
+    # the check of every run, kept cheap; the message is built only when it fails
+    if len({len(v) for v in out.values()}) > 1 or not _SHARED.issubset(out):
+        missing = [k for k in TRACE_SERIES if k not in out]
+        lengths = {k: len(v) for k, v in out.items()}
         raise ValueError(f"{solver}: malformed trace (missing {missing}, lengths {lengths})")
     return out
+
+
+_SHARED = frozenset(TRACE_SERIES)

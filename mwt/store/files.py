@@ -451,8 +451,12 @@ class RunStore:
                 raise DiskFullError(Path(final), e) from None
             raise
         if not failed:
-            with contextlib.suppress(FileNotFoundError):
-                os.unlink(f"{folder}/{key}{FAILED_SUFFIX}")
+            stale = f"{folder}/{key}{FAILED_SUFFIX}"
+            # looked for first: an unlink of a missing file raises (and the common
+            # case is no failed record); one that goes meanwhile is fine too
+            if os.access(stale, os.F_OK):
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(stale)
         return Path(final)
 
     @contextlib.contextmanager

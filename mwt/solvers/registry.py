@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -125,7 +124,7 @@ class SolverSpec:
     def run_params(self, params: Any) -> dict[str, Any]:
         """A run's resolved parameters, as its key and record hold them: every
         parameter but those declared ``key_omit_default`` while at their default."""
-        values = dataclasses.asdict(params)
+        values = dict(vars(params))  # (not dataclasses.asdict: it deep-copies every field)
         for p in self.param_specs:
             if p.key_omit_default and values[p.name] == p.default:
                 del values[p.name]

@@ -7,7 +7,6 @@ interpretation of the paper and docs/parameters.md for the parameters.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -143,7 +142,7 @@ def run_ga(
 ) -> dict[str, Any]:
     """The solver core registered as ``"ga"``."""
     with progress_callback(progress, desc="ga", unit="gen") as callback:
-        return _core.ga_solve(pts, weight, seed, dataclasses.asdict(p), progress=callback)
+        return _core.ga_solve(pts, weight, seed, dict(vars(p)), progress=callback)
 
 
 SPEC = register(

@@ -326,12 +326,14 @@ fn pseudo_angle(dx: f64, dy: f64) -> f64 {
 /// pseudo-angle proposes the order; consecutive pairs are then checked with
 /// the exact [`cmp_angle`], and the exact comparator sorts the row if any
 /// pair is out of order or tied. So the result is exact either way.
+/// Returns true if the exact check found every consecutive pair strictly
+/// increasing (then no two edges of the row share a direction).
 fn sort_row_by_angle(
     o: Point,
     pts: &[Point],
     row: &mut [(u32, u32)],
     buf: &mut Vec<(f64, Point, u32, u32)>,
-) {
+) -> bool {
     buf.clear();
     buf.extend(row.iter().map(|&(w, k)| {
         let p = pts[w as usize];
@@ -354,15 +356,64 @@ fn sort_row_by_angle(
     for (r, b) in row.iter_mut().zip(buf.iter()) {
         *r = (b.2, b.3);
     }
+    ok
 }
 
-fn find(parent: &mut [u32], mut x: u32) -> u32 {
-    while parent[x as usize] != x {
-        let p = parent[x as usize];
-        parent[x as usize] = parent[p as usize];
-        x = p;
+/// Sort edges (endpoints `< n`) lexicographically: two stable counting
+/// passes, by the second endpoint and then by the first. O(n + m), where a
+/// comparison sort of the few hundred edges of a small instance costs more
+/// than the rest of a row's checks.
+fn sort_edges(n: usize, es: &mut [Edge]) {
+    let mut count = vec![0u32; n + 1];
+    let mut tmp = vec![Edge(0, 0); es.len()];
+    for e in es.iter() {
+        count[e.b() + 1] += 1;
     }
-    x
+    for v in 0..n {
+        count[v + 1] += count[v];
+    }
+    for &e in es.iter() {
+        tmp[count[e.b()] as usize] = e;
+        count[e.b()] += 1;
+    }
+    count.fill(0);
+    for e in &tmp {
+        count[e.a() + 1] += 1;
+    }
+    for v in 0..n {
+        count[v + 1] += count[v];
+    }
+    for &e in &tmp {
+        es[count[e.a()] as usize] = e;
+        count[e.a()] += 1;
+    }
+}
+
+/// The number of connected components of the graph given by the rows
+/// `nbr[off[v]..off[v + 1]]` (an isolated vertex is one).
+fn count_components(off: &[usize], nbr: &[u32]) -> usize {
+    let n = off.len() - 1;
+    let mut reached = vec![false; n];
+    let mut stack: Vec<u32> = Vec::new();
+    let mut components = 0;
+    for v in 0..n {
+        if reached[v] {
+            continue;
+        }
+        components += 1;
+        reached[v] = true;
+        stack.push(v as u32);
+        while let Some(u) = stack.pop() {
+            let u = u as usize;
+            for &w in &nbr[off[u]..off[u + 1]] {
+                if !reached[w as usize] {
+                    reached[w as usize] = true;
+                    stack.push(w);
+                }
+            }
+        }
+    }
+    components
 }
 
 /// Check that `edges` form a triangulation of `ps` (see the module doc for
@@ -402,7 +453,7 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
         }
     }
     drop(rank);
-    es.sort_unstable();
+    sort_edges(n, &mut es);
     let mut uniq: Vec<Edge> = Vec::with_capacity(es.len());
     let mut i = 0;
     while i < es.len() {
@@ -444,7 +495,9 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
     for v in 0..n {
         let o = pts[v];
         let row = &mut adj[off[v]..off[v + 1]];
-        sort_row_by_angle(o, pts, row, &mut row_buf);
+        if sort_row_by_angle(o, pts, row, &mut row_buf) {
+            continue; // strictly increasing: no shared direction
+        }
         for w in row.windows(2) {
             let (a, b) = (pts[w[0].0 as usize], pts[w[1].0 as usize]);
             if cmp_angle(o, a, b) == Ordering::Equal {
@@ -488,15 +541,7 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
             probs.push(Problem::IsolatedPoint { p: v as u32 });
         }
     }
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    let mut components = n;
-    for e in &uniq {
-        let (ra, rb) = (find(&mut parent, e.0), find(&mut parent, e.1));
-        if ra != rb {
-            parent[ra as usize] = rb;
-            components -= 1;
-        }
-    }
+    let components = count_components(&off, &nbr);
     if components != 1 {
         probs.push(Problem::Disconnected { components });
     }
@@ -564,11 +609,12 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
         faces += 1;
         let mut s = s0;
         let mut len = 0usize;
-        let mut first: Vec<u32> = Vec::new();
+        // The first (up to) 8 vertices, in place: no allocation per face.
+        let mut first = [0u32; 8];
         loop {
             seen[s] = true;
-            if first.len() < 8 {
-                first.push(origin(s));
+            if len < first.len() {
+                first[len] = origin(s);
             }
             len += 1;
             s = next(s);
@@ -577,7 +623,10 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
             }
         }
         if len != 3 {
-            probs.push(Problem::NonTriangularFace { len, first });
+            probs.push(Problem::NonTriangularFace {
+                len,
+                first: first[..len.min(first.len())].to_vec(),
+            });
             continue;
         }
         let (a, b, c) = (

@@ -6,9 +6,10 @@ use mwt_core::{Point, PointSet};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
-/// Median over 7 repeats of the mean time per call (microseconds) of `f`.
+/// Fastest of 11 repeats of the mean time per call (microseconds) of `f`
+/// (the least disturbed by other load).
 fn per_call(calls: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..7)
+    let mut t: Vec<f64> = (0..11)
         .map(|_| {
             let s = Instant::now();
             for _ in 0..calls {
@@ -18,7 +19,7 @@ fn per_call(calls: usize, mut f: impl FnMut()) -> f64 {
         })
         .collect();
     t.sort_by(f64::total_cmp);
-    t[3]
+    t[0]
 }
 
 fn main() {

@@ -53,10 +53,15 @@ pub fn hull_of_filtered(pts: &[Point]) -> Vec<usize> {
     if quad.len() < 3 {
         return hull_of(pts);
     }
+    // The quadrilateral's sides, once (no index arithmetic per point).
     let k = quad.len();
-    let strictly_inside = |p: Point| {
-        (0..k).all(|e| orient(pts[quad[e]], pts[quad[(e + 1) % k]], p) == Ordering::Greater)
-    };
+    let mut sides = [(Point::new(0.0, 0.0), Point::new(0.0, 0.0)); 4];
+    for e in 0..k {
+        sides[e] = (pts[quad[e]], pts[quad[(e + 1) % k]]);
+    }
+    let sides = &sides[..k];
+    let strictly_inside =
+        |p: Point| sides.iter().all(|&(a, b)| orient(a, b, p) == Ordering::Greater);
     let keep: Vec<usize> = (0..n).filter(|&i| !strictly_inside(pts[i])).collect();
     let sub: Vec<Point> = keep.iter().map(|&i| pts[i]).collect();
     hull_of(&sub).into_iter().map(|j| keep[j]).collect()

@@ -70,6 +70,7 @@ use crate::geometry::predicates::{
 use crate::geometry::weight::Neumaier;
 use crate::index::segment_grid::SegmentGrid;
 use crate::triangulation::incidence::Incidence;
+use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::collections::HashSet;
 use std::fmt;
@@ -91,6 +92,13 @@ pub const MAX_LISTED_PROBLEMS: usize = 100;
 /// Upper bound on (segment, cell) registrations plus exact tests in the
 /// diagnostic conflict search; beyond it the search stops and says so.
 pub const CONFLICT_SEARCH_BUDGET: usize = 50_000_000;
+
+/// From this many points on, [`validate`] relabels the points in grid-cell
+/// order first. Below it the points and rows fit in the L2 cache and the
+/// relabelling costs more than it saves (measured with
+/// `examples/validate_speed.rs`: ~15 % slower at n = 160..500 with it,
+/// break-even near 8000, ~15 % faster at 30000).
+pub const RELABEL_MIN_POINTS: usize = 8192;
 
 /// One thing wrong with a purported triangulation, naming what and where.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,8 +144,12 @@ pub enum Problem {
 }
 
 impl Problem {
-    /// The same problem with point `i` renamed `label[i]`.
+    /// The same problem with point `i` renamed `label[i]` (an empty `label`
+    /// is the identity).
     fn relabel(self, label: &[u32]) -> Problem {
+        if label.is_empty() {
+            return self;
+        }
         let l = |i: u32| label[i as usize];
         let le = |e: Edge| Edge::new(l(e.0), l(e.1));
         match self {
@@ -262,7 +274,8 @@ pub struct ValidationReport {
 }
 
 /// Collects problems, listing at most [`MAX_LISTED_PROBLEMS`]. The checks
-/// run on relabelled points; `push` renames them back through `label`.
+/// run on relabelled points; `push` renames them back through `label`
+/// (empty: the points kept the caller's labels).
 struct Problems {
     list: Vec<Problem>,
     omitted: usize,
@@ -322,7 +335,8 @@ fn pseudo_angle(dx: f64, dy: f64) -> f64 {
 }
 
 /// Sort a vertex's (neighbour, edge id) row counter-clockwise by exact
-/// angle (ties of direction by neighbour index). A floating-point
+/// angle (ties of direction nearer first: a geometric order, so the faces
+/// traced from it do not depend on the labels). A floating-point
 /// pseudo-angle proposes the order; consecutive pairs are then checked with
 /// the exact [`cmp_angle`], and the exact comparator sorts the row if any
 /// pair is out of order or tied. So the result is exact either way.
@@ -351,7 +365,17 @@ fn sort_row_by_angle(
         .windows(2)
         .all(|w| cmp_angle(o, w[0].1, w[1].1) == Ordering::Less);
     if !ok {
-        buf.sort_by(|x, y| cmp_angle(o, x.1, y.1).then(x.2.cmp(&y.2)));
+        buf.sort_by(|x, y| {
+            cmp_angle(o, x.1, y.1).then_with(|| {
+                if x.1 == y.1 {
+                    Ordering::Equal
+                } else if nearer_same_direction(o, x.1, y.1) {
+                    Ordering::Less
+                } else {
+                    Ordering::Greater
+                }
+            })
+        });
     }
     for (r, b) in row.iter_mut().zip(buf.iter()) {
         *r = (b.2, b.3);
@@ -420,13 +444,28 @@ fn count_components(off: &[usize], nbr: &[u32]) -> usize {
 /// the checks and why they suffice). Never panics on bad edges: indices out
 /// of range and self-loops are reported as problems.
 pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
+    validate_labelled(ps, edges, ps.len() >= RELABEL_MIN_POINTS)
+}
+
+/// [`validate`], relabelling the points in grid-cell order first if
+/// `cell_ordered`, so that neighbours in the plane are neighbours in memory.
+/// The checks are label-independent, so the verdict is the same either way;
+/// problems are reported in the caller's labels (the order in which they are
+/// listed follows the labels the checks ran on).
+fn validate_labelled(ps: &PointSet, edges: &[Edge], cell_ordered: bool) -> ValidationReport {
     let n = ps.len();
-    // Relabel the points in grid-cell order so that neighbours in the plane
-    // are neighbours in memory (the checks below are label-independent;
-    // problems are reported in the caller's labels).
-    let (label, rank) = cell_order(ps.points());
-    let local: Vec<Point> = label.iter().map(|&i| ps.p(i as usize)).collect();
+    let (label, rank) = if cell_ordered {
+        cell_order(ps.points())
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let local: Cow<[Point]> = if cell_ordered {
+        Cow::Owned(label.iter().map(|&i| ps.p(i as usize)).collect())
+    } else {
+        Cow::Borrowed(ps.points())
+    };
     let pts = &local[..];
+    let to_local = |i: usize| if cell_ordered { rank[i] } else { i as u32 };
     let hull = hull_of_filtered(pts);
     let h = hull.len();
     let expected = 3 * n - 3 - h;
@@ -449,10 +488,9 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
         } else if e.0 == e.1 {
             probs.push_unlabelled(Problem::SelfLoop { k, a: e.0 });
         } else {
-            es.push(Edge::new(rank[e.a()], rank[e.b()]));
+            es.push(Edge::new(to_local(e.a()), to_local(e.b())));
         }
     }
-    drop(rank);
     sort_edges(n, &mut es);
     let mut uniq: Vec<Edge> = Vec::with_capacity(es.len());
     let mut i = 0;
@@ -560,6 +598,41 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
         }
     };
     let origin = |s: usize| -> u32 { nbr[twin[s] as usize] };
+    // A bad face's report lists it from its smallest point in the caller's
+    // labels (a start independent of the labels the checks run on).
+    // A bad face's report lists (up to) 8 of its vertices, from the rotation
+    // that is smallest in the caller's labels: a start that does not depend
+    // on the labels the checks run on.
+    let face_listing = |s0: usize, label: &[u32]| -> Vec<u32> {
+        let caller = |v: u32| if label.is_empty() { v } else { label[v as usize] };
+        let listing = |start: usize| {
+            let (mut s, mut out) = (start, Vec::with_capacity(8));
+            while out.len() < 8 {
+                out.push(origin(s));
+                s = next(s);
+                if s == start {
+                    break;
+                }
+            }
+            out
+        };
+        let mut best: Option<(Vec<u32>, Vec<u32>)> = None; // (caller's, local)
+        let mut s = s0;
+        loop {
+            if best.as_ref().is_none_or(|b| caller(origin(s)) <= b.0[0]) {
+                let local = listing(s);
+                let theirs: Vec<u32> = local.iter().map(|&v| caller(v)).collect();
+                if best.as_ref().is_none_or(|b| theirs < b.0) {
+                    best = Some((theirs, local));
+                }
+            }
+            s = next(s);
+            if s == s0 {
+                break;
+            }
+        }
+        best.map(|b| b.1).unwrap_or_default()
+    };
     let mut seen = vec![false; 2 * m];
     let mut faces = 0usize;
     let mut tri_area = Neumaier::default();
@@ -609,8 +682,8 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
         faces += 1;
         let mut s = s0;
         let mut len = 0usize;
-        // The first (up to) 8 vertices, in place: no allocation per face.
-        let mut first = [0u32; 8];
+        // The first 3 vertices, in place: no allocation per face.
+        let mut first = [0u32; 3];
         loop {
             seen[s] = true;
             if len < first.len() {
@@ -623,10 +696,8 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
             }
         }
         if len != 3 {
-            probs.push(Problem::NonTriangularFace {
-                len,
-                first: first[..len.min(first.len())].to_vec(),
-            });
+            let first = face_listing(s0, &probs.label);
+            probs.push(Problem::NonTriangularFace { len, first });
             continue;
         }
         let (a, b, c) = (
@@ -639,8 +710,9 @@ pub fn validate(ps: &PointSet, edges: &[Edge]) -> ValidationReport {
             tri_area.add(d);
             tri_mag += ((a.x - c.x) * (b.y - c.y)).abs() + ((a.y - c.y) * (b.x - c.x)).abs();
         } else {
+            let f = face_listing(s0, &probs.label);
             probs.push(Problem::NotCounterClockwise {
-                tri: [first[0], first[1], first[2]],
+                tri: [f[0], f[1], f[2]],
             });
         }
     }
@@ -901,6 +973,86 @@ mod tests {
         assert!(r.problems.contains(&Problem::SelfLoop { k: 1, a: 3 }));
         for p in &r.problems {
             assert!(!p.to_string().is_empty());
+        }
+    }
+
+    /// Delaunay edges of `ps` and corruptions of them: one edge removed, one
+    /// listed twice, one replaced by another pair, one pair added.
+    fn corruptions(ps: &PointSet, seed: u64) -> Vec<Vec<Edge>> {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        let dt = delaunay(ps).unwrap();
+        let n = ps.len() as u32;
+        let mut pair = || loop {
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            if a != b {
+                return Edge::new(a, b);
+            }
+        };
+        let k = dt.len() / 3;
+        let mut out = vec![dt.clone()];
+        let mut e = dt.clone();
+        e.remove(k);
+        out.push(e);
+        let mut e = dt.clone();
+        e.push(dt[k]);
+        out.push(e);
+        let mut e = dt.clone();
+        e[k] = pair();
+        out.push(e);
+        let mut e = dt.clone();
+        e.push(pair());
+        out.push(e);
+        out
+    }
+
+    /// The problems as text, sorted; the area sums only by name (they are
+    /// floating-point sums, whose last bits depend on the summation order).
+    fn sorted_problems(r: &ValidationReport) -> Vec<String> {
+        let text = |p: &Problem| match p {
+            Problem::AreaMismatch { .. } => "area mismatch".to_string(),
+            p => p.to_string(),
+        };
+        let mut v: Vec<String> = r.problems.iter().map(text).collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn the_verdict_and_findings_do_not_depend_on_the_relabelling() {
+        let sets: Vec<PointSet> = (0..12)
+            .map(|s| crate::test_support::uniform(40 + 10 * s as usize, s))
+            .chain([crate::test_support::lattice(7)])
+            .collect();
+        for (i, ps) in sets.iter().enumerate() {
+            for (j, es) in corruptions(ps, i as u64).iter().enumerate() {
+                let plain = validate_labelled(ps, es, false);
+                let celled = validate_labelled(ps, es, true);
+                assert_eq!(plain.valid, celled.valid, "set {i} case {j}");
+                // Each corruption leaves an edge missing, duplicated or crossing.
+                assert_eq!(plain.valid, j == 0, "set {i} case {j}: {:?}", plain.problems);
+                assert_eq!(plain.expected_edges, celled.expected_edges);
+                assert_eq!(
+                    sorted_problems(&plain),
+                    sorted_problems(&celled),
+                    "set {i} case {j}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn both_sides_of_the_relabelling_threshold_agree() {
+        for n in [RELABEL_MIN_POINTS - 1, RELABEL_MIN_POINTS] {
+            let ps = crate::test_support::uniform(n, 7);
+            for es in corruptions(&ps, 7).iter().take(2) {
+                let r = validate(&ps, es);
+                // The other mode than the one validate chose for this n.
+                let other = validate_labelled(&ps, es, n < RELABEL_MIN_POINTS);
+                assert_eq!(r.valid, es.len() == r.expected_edges, "n={n}");
+                assert_eq!(r.valid, other.valid, "n={n}");
+                assert_eq!(sorted_problems(&r), sorted_problems(&other), "n={n}");
+            }
         }
     }
 

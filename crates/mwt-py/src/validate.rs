@@ -24,7 +24,11 @@ pub fn validate<'py>(
     let ps = points_from_array(&points)?;
     let es = edges_from_any(edges, ps.len())?;
     let w = weight.map(Weight::parse).transpose().map_err(to_py_err)?;
-    let rep = py.detach(|| mwt_core::triangulation::validate::validate(&ps, &es));
+    // One release of the GIL for both (each release and re-acquire costs).
+    let (rep, total) = py.detach(|| {
+        let rep = mwt_core::triangulation::validate::validate(&ps, &es);
+        (rep, w.map(|w| weight::total_weight(ps.points(), &es, w)))
+    });
     let d = PyDict::new(py);
     d.set_item("valid", rep.valid)?;
     d.set_item("n_points", rep.n_points)?;
@@ -32,8 +36,7 @@ pub fn validate<'py>(
     d.set_item("expected_edges", rep.expected_edges)?;
     let problems: Vec<String> = rep.problems.iter().map(|p| p.to_string()).collect();
     d.set_item("problems", problems)?;
-    if let Some(w) = w {
-        let total = py.detach(|| weight::total_weight(ps.points(), &es, w));
+    if let Some(total) = total {
         d.set_item("total_weight", total)?;
     }
     Ok(d)

@@ -178,20 +178,26 @@ impl PointSet {
     }
 }
 
-/// The lowest-index pair (i < j) of identical points, if any. O(n log n).
+/// The lowest-index pair (i < j) of identical points (`==` on both
+/// coordinates, so -0.0 and 0.0 are the same), if any. O(n log n).
 pub fn first_duplicate(pts: &[Point]) -> Option<(usize, usize)> {
-    let mut idx: Vec<usize> = (0..pts.len()).collect();
-    idx.sort_by(|&i, &j| {
-        pts[i]
-            .x
-            .total_cmp(&pts[j].x)
-            .then(pts[i].y.total_cmp(&pts[j].y))
-            .then(i.cmp(&j))
-    });
+    // Sort integer keys rather than indices through a comparator: several
+    // times faster at the sizes every binding call checks. `key` orders as
+    // `f64::total_cmp` (the same bit trick); adding 0.0 first turns -0.0
+    // into 0.0, so points that compare equal are adjacent in the order.
+    let key = |v: f64| {
+        let b = (v + 0.0).to_bits() as i64;
+        b ^ (((b >> 63) as u64) >> 1) as i64
+    };
+    let mut idx: Vec<(i64, i64, u32)> = pts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (key(p.x), key(p.y), i as u32))
+        .collect();
+    idx.sort_unstable();
     let mut best: Option<(usize, usize)> = None;
     for w in idx.windows(2) {
-        let (i, j) = (w[0], w[1]);
-        // -0.0 == 0.0 counts as the same point.
+        let (i, j) = (w[0].2 as usize, w[1].2 as usize);
         if pts[i].x == pts[j].x && pts[i].y == pts[j].y {
             let cand = (i.min(j), i.max(j));
             if best.is_none_or(|b| cand < b) {
@@ -233,6 +239,11 @@ mod tests {
             Err(MwtError::TooSmall { i: 1, .. })
         ));
         assert!(PointSet::new(vec![p(0.0, 0.0), p(1.0, 0.0), p(0.0, 1.0)]).is_ok());
+        // -0.0 == 0.0, even with another point sorting between them.
+        assert!(matches!(
+            PointSet::new(vec![p(-0.0, 5.0), p(-0.0, 6.0), p(1.0, 0.0), p(0.0, 5.0)]),
+            Err(MwtError::DuplicatePoint { i: 0, j: 3, .. })
+        ));
     }
 
     #[test]

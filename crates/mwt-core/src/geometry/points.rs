@@ -178,6 +178,44 @@ impl PointSet {
     }
 }
 
+/// Sort edges (every endpoint `< n`) lexicographically, as `sort_unstable`
+/// would. When the edges are not much fewer than the points (a triangulation
+/// has ~3n), by two stable counting passes, by the second endpoint and then
+/// by the first: O(n + m), where a comparison sort of the few hundred edges
+/// of a small instance cost more than all of the validator's row checks.
+pub fn sort_edges(n: usize, es: &mut [Edge]) {
+    if es.is_sorted() {
+        return; // as some producers give them (one pass to find out)
+    }
+    if es.len() < n / 4 {
+        es.sort_unstable();
+        return;
+    }
+    let mut count = vec![0u32; n + 1];
+    let mut tmp = vec![Edge(0, 0); es.len()];
+    for e in es.iter() {
+        count[e.b() + 1] += 1;
+    }
+    for v in 0..n {
+        count[v + 1] += count[v];
+    }
+    for &e in es.iter() {
+        tmp[count[e.b()] as usize] = e;
+        count[e.b()] += 1;
+    }
+    count.fill(0);
+    for e in &tmp {
+        count[e.a() + 1] += 1;
+    }
+    for v in 0..n {
+        count[v + 1] += count[v];
+    }
+    for &e in &tmp {
+        es[count[e.a()] as usize] = e;
+        count[e.a()] += 1;
+    }
+}
+
 /// The lowest-index pair (i < j) of identical points (`==` on both
 /// coordinates, so -0.0 and 0.0 are the same), if any. O(n log n).
 pub fn first_duplicate(pts: &[Point]) -> Option<(usize, usize)> {
@@ -244,6 +282,23 @@ mod tests {
             PointSet::new(vec![p(-0.0, 5.0), p(-0.0, 6.0), p(1.0, 0.0), p(0.0, 5.0)]),
             Err(MwtError::DuplicatePoint { i: 0, j: 3, .. })
         ));
+    }
+
+    #[test]
+    fn sort_edges_is_the_lexicographic_sort_on_both_paths() {
+        // Many edges on few points (counting passes) and few on many
+        // (comparison sort), duplicates included, both orientations.
+        for (n, m) in [(7u32, 60usize), (1000, 30)] {
+            let mut es: Vec<Edge> = (0..m as u32)
+                .map(|k| Edge::new((k * 7 + 3) % n, (k * k + 1) % n))
+                .filter(|e| e.0 != e.1)
+                .collect();
+            es.push(es[0]);
+            let mut want = es.clone();
+            want.sort_unstable();
+            sort_edges(n as usize, &mut es);
+            assert_eq!(es, want, "n={n}");
+        }
     }
 
     #[test]

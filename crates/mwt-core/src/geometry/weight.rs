@@ -6,7 +6,7 @@
 //! match; see docs/interpretation.md).
 
 use crate::error::{MwtError, MwtResult};
-use crate::geometry::points::{Edge, Point};
+use crate::geometry::points::{sort_edges, Edge, Point};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Weight {
@@ -71,7 +71,7 @@ impl Neumaier {
 /// whatever order a solver produced it in.
 pub fn total_weight(pts: &[Point], edges: &[Edge], w: Weight) -> f64 {
     let mut es: Vec<Edge> = edges.to_vec();
-    es.sort_unstable();
+    sort_edges(pts.len(), &mut es);
     let mut acc = Neumaier::default();
     for e in es {
         acc.add(w.of(pts[e.a()], pts[e.b()]));

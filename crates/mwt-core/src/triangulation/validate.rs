@@ -62,7 +62,7 @@
 //! [`CONFLICT_SEARCH_BUDGET`]).
 
 use crate::geometry::hull_filter::hull_of_filtered;
-use crate::geometry::points::{Edge, Point, PointSet};
+use crate::geometry::points::{sort_edges, Edge, Point, PointSet};
 use crate::geometry::predicates::SegmentRelation;
 use crate::geometry::predicates::{
     cmp_angle, orient_value, point_in_segment_interior, segment_relation,
@@ -381,36 +381,6 @@ fn sort_row_by_angle(
         *r = (b.2, b.3);
     }
     ok
-}
-
-/// Sort edges (endpoints `< n`) lexicographically: two stable counting
-/// passes, by the second endpoint and then by the first. O(n + m), where a
-/// comparison sort of the few hundred edges of a small instance costs more
-/// than the rest of a row's checks.
-fn sort_edges(n: usize, es: &mut [Edge]) {
-    let mut count = vec![0u32; n + 1];
-    let mut tmp = vec![Edge(0, 0); es.len()];
-    for e in es.iter() {
-        count[e.b() + 1] += 1;
-    }
-    for v in 0..n {
-        count[v + 1] += count[v];
-    }
-    for &e in es.iter() {
-        tmp[count[e.b()] as usize] = e;
-        count[e.b()] += 1;
-    }
-    count.fill(0);
-    for e in &tmp {
-        count[e.a() + 1] += 1;
-    }
-    for v in 0..n {
-        count[v + 1] += count[v];
-    }
-    for &e in &tmp {
-        es[count[e.a()] as usize] = e;
-        count[e.a()] += 1;
-    }
 }
 
 /// The number of connected components of the graph given by the rows

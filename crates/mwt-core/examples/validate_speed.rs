@@ -27,7 +27,11 @@ fn main() {
         .skip(1)
         .filter_map(|s| s.parse().ok())
         .collect();
-    let sizes = if sizes.is_empty() { vec![40, 80, 160, 10_000] } else { sizes };
+    let sizes = if sizes.is_empty() {
+        vec![40, 80, 160, 10_000]
+    } else {
+        sizes
+    };
     let mut rng = rand_pcg::Pcg64::seed_from_u64(1);
     for n in sizes {
         let pts: Vec<Point> = (0..n)
@@ -43,6 +47,9 @@ fn main() {
         let tp = per_call(calls, || {
             std::hint::black_box(PointSet::new(std::hint::black_box(pts.clone())).unwrap());
         });
-        println!("n={n:6} m={:6} validate {tv:9.2} us  PointSet::new {tp:8.2} us", dt.len());
+        println!(
+            "n={n:6} m={:6} validate {tv:9.2} us  PointSet::new {tp:8.2} us",
+            dt.len()
+        );
     }
 }

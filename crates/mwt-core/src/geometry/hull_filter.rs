@@ -60,8 +60,11 @@ pub fn hull_of_filtered(pts: &[Point]) -> Vec<usize> {
         sides[e] = (pts[quad[e]], pts[quad[(e + 1) % k]]);
     }
     let sides = &sides[..k];
-    let strictly_inside =
-        |p: Point| sides.iter().all(|&(a, b)| orient(a, b, p) == Ordering::Greater);
+    let strictly_inside = |p: Point| {
+        sides
+            .iter()
+            .all(|&(a, b)| orient(a, b, p) == Ordering::Greater)
+    };
     let keep: Vec<usize> = (0..n).filter(|&i| !strictly_inside(pts[i])).collect();
     let sub: Vec<Point> = keep.iter().map(|&i| pts[i]).collect();
     hull_of(&sub).into_iter().map(|j| keep[j]).collect()

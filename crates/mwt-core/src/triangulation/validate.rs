@@ -574,7 +574,13 @@ fn validate_labelled(ps: &PointSet, edges: &[Edge], cell_ordered: bool) -> Valid
     // that is smallest in the caller's labels: a start that does not depend
     // on the labels the checks run on.
     let face_listing = |s0: usize, label: &[u32]| -> Vec<u32> {
-        let caller = |v: u32| if label.is_empty() { v } else { label[v as usize] };
+        let caller = |v: u32| {
+            if label.is_empty() {
+                v
+            } else {
+                label[v as usize]
+            }
+        };
         let listing = |start: usize| {
             let (mut s, mut out) = (start, Vec::with_capacity(8));
             while out.len() < 8 {
@@ -1000,7 +1006,12 @@ mod tests {
                 let celled = validate_labelled(ps, es, true);
                 assert_eq!(plain.valid, celled.valid, "set {i} case {j}");
                 // Each corruption leaves an edge missing, duplicated or crossing.
-                assert_eq!(plain.valid, j == 0, "set {i} case {j}: {:?}", plain.problems);
+                assert_eq!(
+                    plain.valid,
+                    j == 0,
+                    "set {i} case {j}: {:?}",
+                    plain.problems
+                );
                 assert_eq!(plain.expected_edges, celled.expected_edges);
                 assert_eq!(
                     sorted_problems(&plain),

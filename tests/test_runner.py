@@ -82,19 +82,17 @@ def test_a_shard_takes_over_the_runs_of_shards_that_never_started(tmp_path, monk
 def test_runs_stored_by_another_process_of_this_launch_are_not_rerun(tmp_path):
     import time
 
-    from mwt.runner.study import _written_since
-
     store = RunStore.for_experiment("w", tmp_path)
     failed = store.path("ab" * 32, failed=True)
     failed.parent.mkdir(parents=True)
     failed.write_text("{}")
     old = time.time() - 3600
     os.utime(failed, (old, old))  # a failure of an earlier launch: retried
-    assert not _written_since(store, "ab" * 32, old + 1, force=False)
-    assert _written_since(store, "ab" * 32, old - 1, force=False)  # of this launch: kept
+    assert not store.written_since("ab" * 32, old + 1, ok=False)
+    assert store.written_since("ab" * 32, old - 1, ok=False)  # of this launch: kept
     store.path("ab" * 32).write_text("{}")  # an ok record of this launch counts under --force
-    assert _written_since(store, "ab" * 32, time.time() - 60, force=True)
-    assert not _written_since(store, "cd" * 32, 0.0, force=True)
+    assert store.written_since("ab" * 32, time.time() - 60, ok=True)
+    assert not store.written_since("cd" * 32, 0.0, ok=True)
 
 
 def test_study_writes_one_valid_record_per_run_and_resumes(tmp_path):

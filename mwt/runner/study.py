@@ -119,10 +119,12 @@ def check_study(cfg: DictConfig) -> Plan:
 def sound_records(store: RunStore, plan: Plan, *, move: bool) -> tuple[set[str], set[str], list]:
     """The keys of the stored ok and failed records of ``plan`` that can be trusted.
 
-    A record that does not parse, is empty, or whose key is not its file's is
-    treated as missing: with ``move`` it is moved to ``<study>/quarantine/``
-    (with a warning naming it) so that the run is executed again. Returns
-    (ok, failed, descriptions of the corrupt records).
+    A record file that does not parse, is empty, or whose key is not its file's
+    is treated as missing: with ``move`` it is moved to ``<study>/quarantine/``
+    (with a warning naming it) so that the run is executed again. A corrupt
+    line of a segment is never counted (the index skips it); with ``move`` it
+    is copied to ``quarantine/`` (it cannot be cut out of its writer's file).
+    Returns (ok, failed, descriptions of the corrupt records).
     """
     ok, failed = store.scan()
     planned = {r.key for r in plan.runs}
@@ -132,7 +134,8 @@ def sound_records(store: RunStore, plan: Plan, *, move: bool) -> tuple[set[str],
             reason = store.corrupt(key, failed=is_failed)
             if reason is None:
                 continue
-            keys.discard(key)
+            if not store.in_segments(key, failed=is_failed):  # (else a segment's record counts)
+                keys.discard(key)
             where = store.path(key, failed=is_failed)
             if move:
                 moved = store.quarantine(key, reason, failed=is_failed)
@@ -140,6 +143,13 @@ def sound_records(store: RunStore, plan: Plan, *, move: bool) -> tuple[set[str],
                     corrupt.append(f"{where.name}: {reason} (now {moved})")
             else:
                 corrupt.append(f"{where}: {reason}")
+    for bad in store.corrupt_lines():
+        if bad.key is not None and bad.key not in planned:
+            continue
+        if not move:
+            corrupt.append(f"{bad}: {bad.reason}")
+        elif (copy := store.quarantine_line(bad)) is not None:
+            corrupt.append(f"{bad}: {bad.reason} (copied to {copy}, skipped)")
     return ok, failed, corrupt
 
 
@@ -282,7 +292,7 @@ def _execute_study(
             if outcome is None:
                 with store.claim(run.key) as claimed:
                     again = bool(rc.force) or run.key in rerun
-                    if not claimed or _written_since(store, run.key, since, again):
+                    if not claimed or store.written_since(run.key, since, ok=again):
                         outcome = "busy"  # another process has it, or ran it meanwhile
                     elif not again and store.has(run.key):
                         outcome = "skipped"
@@ -321,22 +331,6 @@ def _schedule(plan: Plan, shard: int, shards: int, steal: bool) -> Iterator[tupl
         for i in reversed(order):
             if i % shards != shard:
                 yield plan.runs[i], True
-
-
-def _written_since(store: RunStore, key: str, since: float, force: bool) -> bool:
-    """Did another process of this launch store ``key`` (ok, or failed) after ``since``?
-
-    Such a run is not rerun: not a failed one (``retry_failed`` is about
-    earlier launches) and not under ``--force`` or as a stale run (``force``).
-    """
-    paths = [store.path(key, failed=True)] + ([store.path(key)] if force else [])
-    for p in paths:
-        try:
-            if p.stat().st_mtime >= since:
-                return True
-        except FileNotFoundError:
-            pass
-    return False
 
 
 def _execute_and_store(

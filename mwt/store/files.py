@@ -7,6 +7,8 @@ Layout::
         runs/<key[:2]>/<key>.failed.json   a failed run (solver error, invalid result)
         runs/.claims                       its bytes are locked while processes execute runs
         runs/<key[:2]>/<key>.lock          ... or, without byte-range locks, these (flock)
+        runs/segments/<host>.<pid>.<random>.jsonl   a writer's records, a line each
+                                           (``RunStore(root, segments=True)``: mwt.store.segments)
         quarantine/<key>[.failed].json     corrupt records moved aside (the runs are redone)
         configs/<hash>.yaml                the resolved config of every job of the study
         study.yaml                         the last job's config (older studies have only this)
@@ -19,6 +21,13 @@ SIGKILLed. Writers never touch the same file (one key, one file), so the
 processes of a joblib pool and the jobs of a SLURM array on a shared
 filesystem need no server and no shared lock; resuming is ``os.path.exists``.
 SQLite would need file locking that is unsafe on NFS. See ``docs/runner.md``.
+
+A writer that stores a record every few milliseconds (the tuning worker)
+appends them to a segment file of its own instead (:mod:`mwt.store.segments`);
+every reader here reads both layouts. When one key has several records,
+an ok one beats a failed one, and among those of one status the later run
+wins (it ended later: ``start_time`` + ``wall_seconds``; in one segment, the
+later line), a segment line winning a tie with a file.
 """
 
 from __future__ import annotations
@@ -44,6 +53,18 @@ import numpy as np
 import orjson
 
 from mwt.store.records import SchemaError, migrate
+from mwt.store.segments import (
+    SEGMENTS,
+    BadLine,
+    Line,
+    SegmentIndex,
+    SegmentWriter,
+    alive,
+    fsync_dir,
+    quarantine_line,
+    run_end,
+    trim_dead_tails,
+)
 
 #: Environment variable overriding the base folder of all experiments.
 BASE_ENV = "MWT_EXPERIMENTS"
@@ -230,15 +251,31 @@ def loads(text: str) -> Any:
     return json.loads(text, object_hook=_object_hook)
 
 
-class RunStore:
-    """The run records of one experiment, in ``<base>/<name>/runs/``."""
+#: where a record is: its file, or its line in a segment
+Location = Path | Line
 
-    def __init__(self, root: str | os.PathLike[str]) -> None:
+
+class RunStore:
+    """The run records of one experiment, in ``<base>/<name>/runs/``.
+
+    With ``segments`` this process writes its records as lines of a segment
+    file of its own (``runs/segments/``, :mod:`mwt.store.segments`) instead of
+    a file each; every store reads both layouts.
+    """
+
+    def __init__(self, root: str | os.PathLike[str], *, segments: bool = False) -> None:
         self.root = Path(root)
         self.runs_dir = self.root / "runs"
         #: ``runs_dir`` as a str: the per-run paths are built as strings (a pathlib
         #: join costs more than the system call it names)
         self._runs = os.fspath(self.runs_dir)
+        folder = f"{self._runs}/{SEGMENTS}"
+        #: this process's segment, if it writes segments
+        self._writer = SegmentWriter(folder) if segments else None
+        #: the records of the segments, read incrementally by every query
+        self._index = SegmentIndex(folder, os.fspath(self.root / "quarantine"))
+        if self._writer is not None:
+            self._index.own = self._writer.names  # (the same set: its lines are added by write)
         self._made: set[str] = set()
         #: False once :meth:`claim` found that this filesystem has no flock
         self.locking = True
@@ -254,13 +291,19 @@ class RunStore:
     def make_folders(self) -> None:
         """Create ``runs/`` and all 256 key folders now (once per process), so that
         writing a record never creates its folder: a store that takes many runs
-        (a tuning study) pays the 256 ``mkdir`` at its start, not in its runs."""
+        (a tuning study) pays the 256 ``mkdir`` at its start, not in its runs.
+        A segment writer needs only ``runs/segments/``."""
+        if self._writer is not None:
+            self._mkdir(self._writer.folder)
+            return
         for i in range(256):
             self._mkdir(self.runs_dir / f"{i:02x}")
 
     @classmethod
-    def for_experiment(cls, name: str, base: str | os.PathLike[str] | None = None) -> RunStore:
-        return cls(experiments_base(base) / check_study_name(name))
+    def for_experiment(
+        cls, name: str, base: str | os.PathLike[str] | None = None, *, segments: bool = False
+    ) -> RunStore:
+        return cls(experiments_base(base) / check_study_name(name), segments=segments)
 
     # -- paths ------------------------------------------------------------
     def _dir(self, key: str) -> Path:
@@ -275,13 +318,15 @@ class RunStore:
 
     # -- queries ----------------------------------------------------------
     def scan(self) -> tuple[set[str], set[str]]:
-        """Keys of the finished (ok) and of the failed records, from file names only."""
-        ok: set[str] = set()
-        failed: set[str] = set()
+        """Keys of the finished (ok) and of the failed records (failed: those without
+        an ok record), from file names and the segments' index."""
+        idx = self._segments()
+        ok: set[str] = set(idx.ok)
+        failed: set[str] = set(idx.failed)
         if not self.runs_dir.is_dir():
             return ok, failed
         for sub in os.scandir(self.runs_dir):
-            if not sub.is_dir():
+            if not sub.is_dir() or sub.name == SEGMENTS:
                 continue
             for entry in os.scandir(sub.path):
                 name = entry.name
@@ -293,12 +338,65 @@ class RunStore:
                     ok.add(name[: -len(OK_SUFFIX)])
         return ok, failed - ok
 
+    def _segments(self) -> SegmentIndex:
+        """The segments' index, with what other writers appended since the last query."""
+        self._index.refresh()
+        return self._index
+
+    def locate(self, key: str, *, failed: bool = False) -> Location | None:
+        """Where the stored ok (or failed) record ``key`` is, the later one if both
+        layouts hold one (see the module's docstring); None if there is none."""
+        return self._locate(self._segments(), key, failed)
+
+    def _locate(self, idx: SegmentIndex, key: str, failed: bool) -> Location | None:
+        line = (idx.failed if failed else idx.ok).get(key)
+        file = self._file(key, failed)
+        if not os.access(file, os.F_OK):
+            return line
+        if line is None:
+            return Path(file)
+        try:  # both (a rerun in the other layout): the later run wins, a tie goes to the line
+            end = run_end(json.loads(Path(file).read_bytes()))
+        except (OSError, ValueError, AttributeError):
+            return line  # a corrupt file never wins (resume quarantines it)
+        return Path(file) if end > line.end else line
+
+    def in_segments(self, key: str, *, failed: bool = False) -> bool:
+        """Whether a segment holds a sound ok (or failed) record of ``key`` (as of the
+        last query: no new read)."""
+        return key in (self._index.failed if failed else self._index.ok)
+
+    def lookup(self, key: str) -> dict[str, Any] | None:
+        """The stored ok record ``key`` (the later one if there are several), or None."""
+        where = self.locate(key)
+        return None if where is None else self.read(where)
+
+    def written_since(self, key: str, since: float, *, ok: bool) -> bool:
+        """Whether a failed record of ``key`` (and, with ``ok``, an ok one) was stored
+        at or after ``since`` (seconds since the epoch): a file by its mtime, a
+        segment line by its run's end."""
+        idx = self._segments()
+        for failed in (True, False) if ok else (True,):
+            line = (idx.failed if failed else idx.ok).get(key)
+            if line is not None and line.end >= since:
+                return True
+            try:
+                if os.stat(self._file(key, failed)).st_mtime >= since:
+                    return True
+            except FileNotFoundError:
+                pass
+        return False
+
     def solver_version(self, key: str) -> str | None:
         """The ``solver_version`` of the stored ok record ``key`` (None if it has none).
 
         Reads only the head of the file: the writer puts the field right after
-        the key. Falls back to parsing the whole record.
+        the key. Falls back to parsing the whole record. A segment's record:
+        from the index.
         """
+        where = self.locate(key)
+        if isinstance(where, Line):
+            return where.version
         path = self.path(key)
         try:
             with open(path, "rb") as fh:
@@ -315,18 +413,22 @@ class RunStore:
         return rec.get("solver_version")
 
     def has(self, key: str) -> bool:
+        """Whether an ok record of ``key`` is stored (in either layout)."""
         # os.access, not os.path.exists: a missing record (the common case under a
         # claim) is a False, not a FileNotFoundError raised and caught
-        return os.access(self._file(key), os.F_OK)
+        return key in self._segments().ok or os.access(self._file(key), os.F_OK)
 
-    def read(self, path: Path) -> dict[str, Any]:
-        """The record in ``path``, migrated to the current schema.
+    def read(self, path: Location) -> dict[str, Any]:
+        """The record in ``path`` (a file, or a segment's line), migrated to the
+        current schema.
 
         Raises:
             CorruptRecord: empty, unreadable, not JSON, not an object, or its
                 ``key`` is not the file's.
             StoreError: a schema this mwt cannot read (newer, or no migration).
         """
+        if isinstance(path, Line):
+            return self._read_line(path)
         try:
             raw = path.read_bytes()
         except OSError as e:
@@ -343,8 +445,26 @@ class RunStore:
         except SchemaError as e:
             raise StoreError(str(e)) from None
 
+    def _read_line(self, line: Line) -> dict[str, Any]:
+        where = Path(str(line))
+        try:
+            raw = self._index.read(line)
+            if len(raw) != line.length:
+                raise CorruptRecord(where, "the segment was cut short")
+            rec = loads(raw.decode("utf-8"))
+        except OSError as e:
+            raise CorruptRecord(where, f"unreadable: {e.strerror or e}") from None
+        except ValueError as e:
+            raise CorruptRecord(where, str(e)) from None
+        try:
+            return migrate(rec, where=str(where))
+        except SchemaError as e:
+            raise StoreError(str(e)) from None
+
     def corrupt(self, key: str, *, failed: bool = False) -> str | None:
-        """Why the stored record ``key`` cannot be trusted, or None if it is sound (or gone).
+        """Why the stored record file ``key`` cannot be trusted, or None if it is sound
+        (or gone). (A segment's line is checked when it is read: a corrupt one is
+        skipped, see :meth:`corrupt_lines`.)
 
         Parses the whole file (a truncated record can have an intact head), but
         not its arrays: what resume needs is to know the run finished and is
@@ -394,11 +514,41 @@ class RunStore:
         )
         return dst
 
-    def record_paths(self) -> list[Path]:
-        """Every record file (ok, and failed ones that have no ok record), sorted."""
+    def corrupt_lines(self) -> list[BadLine]:
+        """The segments' complete lines that are not records (each was warned about
+        when read) and are not yet in ``quarantine/``."""
+        return list(self._segments().bad)
+
+    def quarantine_line(self, bad: BadLine) -> str | None:
+        """Copy the corrupt segment line ``bad`` to ``quarantine/<segment>@<offset>``
+        and warn; the line stays in its writer's segment, skipped by every reader
+        (the copy silences their warnings). Returns the copy's path, or None if
+        it was copied before."""
+        self._index.bad.remove(bad)
+        try:
+            raw = self._index.read(bad)
+        except OSError:
+            return None
+        dst = quarantine_line(os.fspath(self.root / "quarantine"), bad, raw)
+        if dst is not None:
+            warnings.warn(
+                f"{bad}: corrupt record line ({bad.reason}); copied to {dst}, skipped, "
+                "the run will be redone",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        return dst
+
+    def record_paths(self) -> list[Location]:
+        """Where every record is (ok, and failed ones of keys without an ok record),
+        the later one of a key's records in either layout; files first, sorted."""
         ok, failed = self.scan()
-        paths = [self.path(k) for k in ok] + [self.path(k, failed=True) for k in failed]
-        return sorted(paths)
+        idx = self._index
+        found = [self._locate(idx, k, False) for k in ok]
+        found += [self._locate(idx, k, True) for k in failed]
+        return sorted(
+            (w for w in found if w is not None), key=lambda w: (isinstance(w, Line), str(w))
+        )
 
     def records(self, *, skip_corrupt: bool = False) -> Iterator[dict[str, Any]]:
         """Every record; with ``skip_corrupt`` a corrupt one is warned about (naming
@@ -420,10 +570,14 @@ class RunStore:
     def write(self, record: dict[str, Any], *, fsync: bool = False) -> Path:
         """Write ``record`` atomically (temp file in the same folder, then rename).
 
-        A successful record replaces a failed one of the same key.
+        A successful record replaces a failed one of the same key. A segment
+        writer appends the record's line to its segment instead (and returns the
+        segment's path).
         """
         key = record["key"]
         failed = record["status"] != "ok"
+        if self._writer is not None:
+            return self._append(record, failed, fsync)
         folder = f"{self._runs}/{key[:2]}"
         final = f"{folder}/{key}{FAILED_SUFFIX if failed else OK_SUFFIX}"
         data = dumps_bytes(record)
@@ -458,6 +612,19 @@ class RunStore:
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(stale)
         return Path(final)
+
+    def _append(self, record: dict[str, Any], failed: bool, fsync: bool) -> Path:
+        assert self._writer is not None
+        data = dumps_bytes(record)  # compact JSON: no newline inside (strings escape theirs)
+        try:
+            segment, offset = self._writer.append(data + b"\n", fsync=fsync)
+        except OSError as e:
+            if e.errno in FULL:
+                raise DiskFullError(Path(self._writer.path or self._writer.folder), e) from None
+            raise
+        line = Line(segment, offset, len(data), run_end(record), record.get("solver_version"))
+        self._index.add(record["key"], not failed, line)
+        return Path(segment)
 
     @contextlib.contextmanager
     def claim(self, key: str) -> Iterator[bool]:
@@ -529,13 +696,15 @@ class RunStore:
             os.close(fd)
 
     def remove_stale_temp(self) -> int:
-        """Delete this host's temp files left by dead processes (a SIGKILLed writer)."""
+        """Delete this host's temp files left by dead processes (a SIGKILLed writer),
+        and move the torn last lines of dead writers' segments to ``quarantine/``
+        (:func:`mwt.store.segments.trim_dead_tails`). Returns how many."""
         if not self.runs_dir.is_dir():
             return 0
         host = socket.gethostname()
-        removed = 0
+        removed = trim_dead_tails(self._index.folder, self._index.quarantine_dir)
         for sub in os.scandir(self.runs_dir):
-            if not sub.is_dir():
+            if not sub.is_dir() or sub.name == SEGMENTS:
                 continue
             for entry in os.scandir(sub.path):
                 parts = entry.name.split(".")
@@ -546,7 +715,7 @@ class RunStore:
                     pid = int(parts[-2])
                 except (ValueError, IndexError):
                     continue
-                if ".".join(parts[2:-2]) != host or _alive(pid):
+                if ".".join(parts[2:-2]) != host or alive(pid):
                     continue
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(entry.path)
@@ -554,7 +723,6 @@ class RunStore:
         return removed
 
 
-@functools.cache
 @functools.cache
 def _host() -> str:
     """The host name in temp file names (once per process: a system call per run else)."""
@@ -586,15 +754,6 @@ def _range_lock(fd: int, key: str) -> bool:
     return True
 
 
-def fsync_dir(path: str | os.PathLike[str]) -> None:
-    """fsync a folder, so that a rename into it survives a power cut."""
-    fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
 def _check_identity(path: Path, rec: Any) -> None:
     """A record must be an object whose key (and status) its file name states."""
     if not isinstance(rec, dict):
@@ -620,13 +779,3 @@ def _warn_no_flock(where: Path, err: OSError) -> None:
             RuntimeWarning,
             stacklevel=3,
         )
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True

@@ -10,7 +10,9 @@ Every run is a record of the runs store (``<base>/<name>/runs/``), keyed as
 ``mwt run`` keys it: a run that is already stored (an earlier trial with the
 same setting, a retried trial, a resumed study) is read back, never rerun,
 and the records of a pruned trial's finished runs stay. ``mwt report
-<name>`` reads them like any study.
+<name>`` reads them like any study. A worker appends its records to a
+segment of its own (``runs/segments/``, one ``write`` per run instead of a
+file created and renamed: :mod:`mwt.store.segments`).
 """
 
 from __future__ import annotations
@@ -90,9 +92,11 @@ class Race:
     def __init__(self, setup: TuneSetup, refs: dict[str, float]) -> None:
         self.setup = setup
         self.refs = refs
-        self.store = RunStore.for_experiment(setup.name, setup.base)
+        self.store = RunStore.for_experiment(setup.name, setup.base, segments=True)
         self.store.make_folders()  # once per worker, not in its runs
-        self.store.remove_stale_temp()
+        self.store.remove_stale_temp()  # (and dead workers' torn segment tails)
+        for bad in self.store.corrupt_lines():  # (warned about; their runs are redone)
+            self.store.quarantine_line(bad)
         pruner = str(setup.pruner.get("name"))
         self.per_run = reports_each_run(pruner)
         if self.per_run:
@@ -138,10 +142,8 @@ class Race:
 
     def stored(self, run: Run) -> dict[str, Any] | None:
         """The run's stored record, if this solver version made it."""
-        if not self.store.has(run.key):
-            return None
-        rec = self.store.read(self.store.path(run.key))
-        return rec if rec.get("solver_version") == self.version else None
+        rec = self.store.lookup(run.key)  # (reads what other workers appended meanwhile)
+        return rec if rec is not None and rec.get("solver_version") == self.version else None
 
     def objective(self, trial: optuna.Trial) -> float:
         """Suggest the trial's setting and race it; its mean gap in percent.

@@ -4,6 +4,7 @@ PostgreSQL storage, a worker SIGKILLed mid-trial, the CLI's exit status."""
 from __future__ import annotations
 
 import glob
+import json
 import os
 import pwd
 import shutil
@@ -18,6 +19,7 @@ import pytest
 from optuna.trial import TrialState
 from tune_helpers import TINY, compose_tune, load_study, states, tune_cli
 
+from mwt.store import RunStore
 from mwt.tuning.task import run_tuning
 
 #: trials of ~0.6 s (4 runs of 2,000 cycles on LD40), so that two workers overlap:
@@ -46,6 +48,8 @@ def test_two_worker_processes_finish_exactly_n_trials(tmp_path, storage):
     assert file.is_file()
     workers = _check_exact(load_study(tmp_path, over), 8)
     assert len(workers) == 2, workers  # both processes ran trials
+    stored = _keys(tmp_path / "tune_test" / "runs")
+    assert len(stored) == len(set(stored)) == 8 * 4  # each run stored once, in segments
 
 
 def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
@@ -66,7 +70,7 @@ def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
         while True:  # until the first trial has stored some of its 6 runs, not all
             assert proc.poll() is None, proc.communicate()[1]
             assert time.monotonic() < deadline, "no trial started"
-            if 1 <= len(list(runs.rglob("*.json"))) <= 3:
+            if 1 <= _stored(runs) <= 3:
                 break
             time.sleep(0.02)
         proc.send_signal(signal.SIGKILL)
@@ -76,6 +80,8 @@ def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
             proc.kill()
     killed = load_study(tmp_path, over).trials[0]
     assert killed.state == TrialState.RUNNING  # died with its worker
+    stored = _stored(runs)  # whole lines of its segment (a torn one is not a record)
+    assert RunStore(tmp_path / "tune_test").scan() == (set(_keys(runs)), set())
     summary = run_tuning(compose_tune(tmp_path, over))  # another worker goes on
     study = load_study(tmp_path, over)
     assert summary.ok and states(study) == {"FAIL": 1, "COMPLETE": 2}
@@ -85,7 +91,25 @@ def test_a_worker_killed_mid_trial_leaves_a_usable_study(tmp_path):
     assert retry.system_attrs["failed_trial"] == 0 and retry.params == failed.params
     # the retry read back the runs the killed worker had stored
     assert retry.user_attrs["runs_executed"] < 6
+    # and the resumed worker ran exactly the others (trial 1 may have the same setting
+    # as trial 0: the resumed sampler starts from the same seed), each once
+    executed = sum(t.user_attrs.get("runs_executed", 0) for t in study.trials)
+    assert executed == len(_keys(runs)) - stored
+    assert len(_keys(runs)) == len(set(_keys(runs)))  # no run stored twice
     assert study.best_trial.number in (1, 2)
+
+
+def _keys(runs: Path) -> list[str]:
+    """The keys of the whole record lines of the study's segments."""
+    out = []
+    for seg in runs.glob("segments/*.jsonl"):
+        data = seg.read_bytes()
+        out += [json.loads(line)["key"] for line in data[: data.rfind(b"\n") + 1].splitlines()]
+    return out
+
+
+def _stored(runs: Path) -> int:
+    return sum(seg.read_bytes().count(b"\n") for seg in runs.glob("segments/*.jsonl"))
 
 
 def test_the_cli_exits_2_before_any_trial_on_a_bad_config(tmp_path):

@@ -524,7 +524,8 @@ class RunStore:
         and warn; the line stays in its writer's segment, skipped by every reader
         (the copy silences their warnings). Returns the copy's path, or None if
         it was copied before."""
-        self._index.bad.remove(bad)
+        with contextlib.suppress(ValueError):  # (not listed: quarantined before)
+            self._index.bad.remove(bad)
         try:
             raw = self._index.read(bad)
         except OSError:

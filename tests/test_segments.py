@@ -5,6 +5,7 @@ key counts, and the readers (load_runs, the report, resume) over segments."""
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -348,3 +349,27 @@ def test_a_tuning_study_in_segments_is_read_by_load_runs_and_the_report(tmp_path
 
     table = pd.read_csv(out / "tables" / "summary.csv")
     assert table["runs"].sum() == 8
+
+
+def test_a_forked_child_writes_a_segment_of_its_own_and_reads_its_parents(tmp_path):
+    root = tmp_path / "s"
+    k1, k2, k3 = keys(3)
+    store = RunStore(root, segments=True)
+    parent = store.write(record(k1))
+    go = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: sees the parent's record written after the fork, adds its own
+        code = 1
+        try:
+            os.read(go[0], 1)
+            if store.has(k2) and store.write(record(k3)) != parent:
+                code = 0
+        finally:
+            os._exit(code)
+    store.write(record(k2))
+    os.write(go[1], b"x")
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
+    assert lines_by_key(root) == dict.fromkeys((k1, k2, k3), 1)
+    assert len(list((root / "runs" / SEGMENTS).glob("*.jsonl"))) == 2
+    assert store.has(k3)  # the parent reads the child's segment

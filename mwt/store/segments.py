@@ -33,6 +33,7 @@ import secrets
 import socket
 import time
 import warnings
+import weakref
 from dataclasses import dataclass, field
 
 import orjson
@@ -174,7 +175,7 @@ class _Tail:
     done: bool = False
 
 
-@dataclass
+@dataclass(eq=False)
 class SegmentIndex:
     """The records in the segments of one store: the latest ok and failed line of
     each key, read incrementally (each :meth:`refresh` reads what was appended
@@ -190,6 +191,14 @@ class SegmentIndex:
     _tails: dict[str, _Tail] = field(default_factory=dict)
     _mtime: int = -1
     _mtime_seen: float = 0.0
+
+    def __post_init__(self) -> None:
+        _INDEXES.add(self)
+
+    def _forked(self) -> None:
+        """In a forked child: the parent's segment is another writer's now."""
+        self.own.clear()
+        self._mtime = -1  # list the folder again (the parent's segment is in it)
 
     def refresh(self) -> None:
         """Read the lines appended to the other writers' segments since the last call.
@@ -303,6 +312,18 @@ class SegmentIndex:
                 with contextlib.suppress(OSError):
                     os.close(tail.fd)
         self._tails.clear()
+
+
+#: every index of this process, told when it forks
+_INDEXES: weakref.WeakSet[SegmentIndex] = weakref.WeakSet()
+
+
+def _after_fork() -> None:
+    for idx in list(_INDEXES):
+        idx._forked()
+
+
+os.register_at_fork(after_in_child=_after_fork)
 
 
 def later(a: Line, b: Line) -> bool:

@@ -7,7 +7,10 @@ filesystem of the experiments folder (``$MWT_EXPERIMENTS`` or
 record after another as a study does, with and without fsync of the record
 and of its folder. Interleaved rounds; the headline is the median per round.
 Also times ``RunStore.corrupt``, the check resume makes of every stored
-record before trusting it.
+record before trusting it, and a tuning run's store path (claim, lookup
+under the claim, write) for a tuning-sized record (50 iterations) with a
+file per record and with a segment (``RunStore(segments=True)``, what the
+tuning worker uses), in interleaved rounds.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from typing import Any
 import numpy as np
 
 
-def _record(i: int, rng: np.random.Generator) -> dict[str, Any]:
+def _record(i: int, rng: np.random.Generator, iterations: int = 1000) -> dict[str, Any]:
     from mwt.store.records import REQUIRED_FIELDS, SCHEMA_VERSION, run_key
 
     ident = {"instance_sha256": "ab" * 32, "solver": "aco", "params": {"i": i}}
@@ -34,11 +37,11 @@ def _record(i: int, rng: np.random.Generator) -> dict[str, Any]:
         status="ok",
         edges=np.sort(rng.integers(0, 160, size=(471, 2)), axis=1).astype(np.int32),
         trace={
-            "iteration": np.arange(1, 1001),
-            "evaluations": np.arange(1, 1001) * 50,
-            "seconds": rng.uniform(0, 10, 1000),
-            "best": rng.uniform(4e6, 5e6, 1000),
-            "iteration_best": rng.uniform(4e6, 6e6, 1000),
+            "iteration": np.arange(1, iterations + 1),
+            "evaluations": np.arange(1, iterations + 1) * 50,
+            "seconds": rng.uniform(0, 10, iterations),
+            "best": rng.uniform(4e6, 5e6, iterations),
+            "iteration_best": rng.uniform(4e6, 6e6, iterations),
         },
         params={"i": i},
         problems=[],
@@ -83,6 +86,7 @@ def run(quick: bool) -> tuple[str, list[dict]]:
             assert all(store.corrupt(rec["key"]) is None for rec in records)
             check.append((time.perf_counter() - t) / n * 1e3)
         size = os.path.getsize(store.path(records[0]["key"])) / 1024
+    tune = _tuning_path(base, rounds, n)
     plain = statistics.median(per["no fsync"])
     synced = statistics.median(per["fsync record + folder"])
     where = f"{base} ({_fs_type(base)})"
@@ -96,7 +100,30 @@ def run(quick: bool) -> tuple[str, list[dict]]:
         row("fsync cost per run", synced - plain),
         row("fsync, each round: " + ", ".join(f"{v:.2f}" for v in per["fsync record + folder"]), 0),
         row("resume: check a stored record before trusting it", statistics.median(check)),
+        *(row(f"tuning run: claim, lookup, write ({case})", v * 1e3, "us/run") for case, v in tune),
     ]
+
+
+def _tuning_path(base: Path, rounds: int, n: int) -> list[tuple[str, float]]:
+    """A tuning run's store calls per record (claim, lookup under it, write), a
+    file per record vs a segment; medians of interleaved rounds, in ms."""
+    from mwt.store.files import RunStore
+
+    rng = np.random.default_rng(1)
+    per: dict[str, list[float]] = {"file per record": [], "segment": []}
+    with tempfile.TemporaryDirectory(dir=base, prefix=".bench-store-") as tmp:
+        for r in range(rounds):
+            records = [_record(r * n + i, rng, iterations=50) for i in range(n)]
+            for case in per:
+                store = RunStore(Path(tmp) / f"{r}-{case[:4]}", segments=case == "segment")
+                store.make_folders()
+                t = time.perf_counter()
+                for rec in records:
+                    with store.claim(rec["key"]) as claimed:
+                        assert claimed and store.lookup(rec["key"]) is None
+                        store.write(rec)
+                per[case].append((time.perf_counter() - t) / n * 1e3)
+    return [(case, statistics.median(v)) for case, v in per.items()]
 
 
 if __name__ == "__main__":

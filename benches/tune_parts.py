@@ -76,6 +76,9 @@ def main(overrides: list[str]) -> None:
     _wrap(registry, "validate_weighed", "validate")
     _wrap(files.RunStore, "write", "store.write")
     _wrap(files, "dumps_bytes", "dumps")
+    _wrap(racing.Race, "stored", "stored")  # the lookup under the claim
+    if hasattr(files, "SegmentWriter"):  # (records in segments: mwt/store/segments.py)
+        _wrap(files.SegmentWriter, "append", "segment.append")
     _wrap(space.SearchSpace, "suggest", "suggest")
     _wrap(worker, "tell", "tell")
     _wrap(optuna.Study, "ask", "ask")

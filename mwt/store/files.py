@@ -625,7 +625,8 @@ class RunStore:
             raise
         line = Line(segment, offset, len(data), run_end(record), record.get("solver_version"))
         self._index.add(record["key"], not failed, line)
-        return Path(segment)
+        assert self._writer.file is not None
+        return self._writer.file
 
     @contextlib.contextmanager
     def claim(self, key: str) -> Iterator[bool]:

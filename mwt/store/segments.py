@@ -35,6 +35,8 @@ import time
 import warnings
 import weakref
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import NamedTuple
 
 import orjson
 
@@ -51,10 +53,10 @@ _KEY = re.compile(r"[0-9a-f]{64}")
 _HEAD_KEY = re.compile(rb'"key":"([0-9a-f]{64})"')
 
 
-@dataclass(frozen=True, slots=True)
-class Line:
+class Line(NamedTuple):
     """A record's place in a segment: the file, the offset and length of its line
-    (without the newline), when its run ended and its ``solver_version``."""
+    (without the newline), when its run ended and its ``solver_version``.
+    (A tuple: one is made per record written, in the tuning worker's run path.)"""
 
     segment: str
     offset: int
@@ -97,10 +99,27 @@ def writer_of(name: str) -> tuple[str, int] | None:
 def run_end(rec: dict) -> float:
     """When a record's run ended: its ``start_time`` plus ``wall_seconds`` (0.0 if unknown)."""
     try:
-        start = dt.datetime.fromisoformat(rec["start_time"]).timestamp()
-        return start + float(rec.get("wall_seconds") or 0.0)
+        return _epoch(rec["start_time"]) + float(rec.get("wall_seconds") or 0.0)
     except (KeyError, TypeError, ValueError):
         return 0.0
+
+
+#: epoch seconds of the ``YYYY-MM-DDTHH:MM:SS`` prefixes met (a process meets few)
+_SECONDS: dict[str, float] = {}
+
+
+def _epoch(text: str) -> float:
+    """An ISO time as seconds since the epoch; the runner's own spelling
+    (``...T02:13:05.042+00:00``, mwt.runner.execute.start_time) by its cached
+    second (a tenth of ``fromisoformat``'s cost in a cold run path)."""
+    if len(text) == 29 and text.endswith("+00:00") and text[19] == ".":
+        sec = _SECONDS.get(text[:19])
+        if sec is None:
+            if len(_SECONDS) > 4096:
+                _SECONDS.clear()
+            sec = _SECONDS[text[:19]] = dt.datetime.fromisoformat(text[:19] + "+00:00").timestamp()
+        return sec + int(text[20:23]) / 1000.0
+    return dt.datetime.fromisoformat(text).timestamp()
 
 
 class SegmentWriter:
@@ -109,6 +128,8 @@ class SegmentWriter:
     def __init__(self, folder: str) -> None:
         self.folder = folder
         self.path: str | None = None
+        #: ``path`` as a Path, made once (what :meth:`RunStore.write` returns)
+        self.file: Path | None = None
         self._fd: int | None = None
         self._size = 0
         self._pid = -1
@@ -150,7 +171,7 @@ class SegmentWriter:
         path = f"{self.folder}/{name}"
         flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC
         self._fd = os.open(path, flags, 0o666)
-        self._pid, self._size, self.path = os.getpid(), 0, path
+        self._pid, self._size, self.path, self.file = os.getpid(), 0, path, Path(path)
         self.names.add(name)
         if fsync:  # the new file's entry in its folder
             fsync_dir(self.folder)

@@ -314,15 +314,24 @@ def test_which_record_of_a_key_counts(tmp_path):
     seg.write(record(k_two, end=t + 5, version="first"))
     seg.write(record(k_two, "failed", end=t + 9))  # a later failure does not replace it
     seg.write(record(k_two, end=t + 5, version="second"))  # the later line of one segment
-    for store in (seg, RunStore(root)):  # the writer's own view, and another process's
-        assert store.scan() == ({k_fail, k_file, k_seg, k_tie, k_two}, set())
-        got = {k: store.solver_version(k) for k in (k_fail, k_file, k_seg, k_tie, k_two)}
+    k_a, k_b = keys(2, salt="x")
+    seg.write(record(k_a, end=t + 1, version="a-earlier"))
+    seg.write(record(k_b, end=t + 9, version="b-later"))
+    seg2 = RunStore(root, segments=True)  # another segment: across segments, the later run
+    seg2.write(record(k_a, end=t + 2, version="a-later"))
+    seg2.write(record(k_b, end=t + 3, version="b-earlier"))
+    every = {k_fail, k_file, k_seg, k_tie, k_two, k_a, k_b}
+    for store in (seg, seg2, RunStore(root)):  # the writers' own views, and another's
+        assert store.scan() == (every, set())
+        got = {k: store.solver_version(k) for k in every}
         assert got == {
             k_fail: "t/1",
             k_file: "file-later",
             k_seg: "seg-later",
             k_tie: "seg-tie",
             k_two: "second",
+            k_a: "a-later",
+            k_b: "b-later",
         }
         assert {r["key"]: r["solver_version"] for r in store.records()} == got
         assert store.lookup(k_file)["solver_version"] == "file-later"

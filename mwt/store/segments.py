@@ -43,9 +43,11 @@ import orjson
 #: the folder of the segments, in ``runs/``
 SEGMENTS = "segments"
 SUFFIX = ".jsonl"
-#: a new segment appears within this many seconds of the folder's mtime changing
-#: (a create in the same timestamp tick as the last seen change leaves it as it was)
-SETTLE = 1.0
+#: seconds during which the folder is listed again at each query after its mtime
+#: was first seen to change: a segment created in the same timestamp tick as the
+#: change seen (the kernel's coarse clock: 1-10 ms) leaves the mtime as it was,
+#: and such a create is at most a tick later than that change
+SETTLE = 0.1
 #: bytes read from a segment at once (a study's segments can be large)
 CHUNK = 1 << 22
 

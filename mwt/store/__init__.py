@@ -1,4 +1,5 @@
-"""The results store: one atomic JSON record per run, loaded into pandas in one call."""
+"""The results store: one atomic JSON record per run (a file, or a line of a
+writer's segment), loaded into pandas in one call."""
 
 from __future__ import annotations
 
@@ -31,8 +32,11 @@ def load_runs(
     ``int32[m, 2]`` array and ``trace`` a dict of numpy arrays. Older record
     schemas are migrated; a record of a schema this mwt cannot read raises
     :class:`StoreError` naming the file. A corrupt record (truncated, empty,
-    not its file's key) is skipped with a warning naming it; a rerun of the
-    study moves it to ``quarantine/`` and redoes the run.
+    not its file's key; a segment line that is not a record) is skipped with
+    a warning naming it (a line: its segment and byte offset); a rerun of the
+    study moves it to ``quarantine/`` (a line: copies it) and redoes the run.
+    Records are read from the record files and from the segments of tuning
+    workers (``runs/segments/``), one per run: the later of a run's records.
     """
     import pandas as pd
 

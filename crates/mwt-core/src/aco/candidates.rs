@@ -7,20 +7,24 @@
 //! ("free" edges) is small (about 10n for uniform points) and the per-ant
 //! work touches only it.
 //!
-//! - [`ConstructionGraph::all`]: every usable point pair, conflicts taken from
-//!   the exact all-pairs [`CrossingTable`]. Feasibility is exact and an ant
-//!   always ends with a triangulation (a maximal set of non-crossing
-//!   segments none of which passes through a point is one).
+//! - [`ConstructionGraph::all`]: every usable point pair. The free pairs and
+//!   their conflicts are found directly (`free_candidates`: grid walks
+//!   against the start edges, then a sweep over the free pairs), or, with
+//!   no start edge, taken from the exact all-pairs [`CrossingTable`]; the
+//!   same graph either way. Feasibility is exact and an ant always ends
+//!   with a triangulation (a maximal set of non-crossing segments none of
+//!   which passes through a point is one).
 //! - [`ConstructionGraph::local`]: Delaunay edges plus each point's k nearest
 //!   neighbours; conflicts found with a uniform grid; memory O(n k). An ant
 //!   may end with faces its candidates cannot triangulate; it is then
 //!   completed by a constrained Delaunay triangulation (see `build_solution`).
 
-use crate::aco::crossing::CrossingTable;
+use crate::aco::crossing::{pair_count, CrossingTable, MAX_TABLE_BYTES};
+use crate::aco::free_candidates::{self, passes_through_point};
 use crate::error::MwtResult;
 use crate::geometry::hull::triangulation_edge_count;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
-use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+use crate::geometry::predicates::segments_conflict;
 use crate::index::neighbour_grid::NeighbourGrid;
 use crate::triangulation::delaunay::delaunay;
 use crate::triangulation::incidence::Incidence;
@@ -72,15 +76,50 @@ fn morton(x: u32, y: u32) -> u32 {
     spread(x) | (spread(y) << 1)
 }
 
+/// Above this share of the n(n-1)/2 pairs free, [`ConstructionGraph::all`]
+/// uses the crossing table: the direct path's sweep is quadratic in the free
+/// pairs. Measured 2026-12-24 (uniform points, sparse random start sets):
+/// direct and table cost the same at about 0.3 (n = 80, 250), the direct
+/// path 2.5-3x slower at 0.7-0.8 and 10-60x faster at 0.05-0.1 (RNG).
+pub const FREE_SHARE_FOR_TABLE: f64 = 1.0 / 3.0;
+
 /// Largest dense conflict-row matrix built (bytes).
 pub const DENSE_ROWS_MAX_BYTES: usize = 64 << 20;
 
 impl ConstructionGraph {
-    /// All pairs, exact feasibility through the all-pairs crossing table,
-    /// after the non-crossing `start` edges (sorted; see [`super::start`]).
+    /// All pairs, exact feasibility, after the non-crossing `start` edges
+    /// (sorted; see [`super::start`]). The free pairs and their conflicts are
+    /// found directly ([`Self::from_free`]) unless the start edges leave
+    /// more than a third of the pairs free (always without start edges):
+    /// then the all-pairs [`CrossingTable`] is faster (see
+    /// [`FREE_SHARE_FOR_TABLE`]) and is used if it fits its size limit. The
+    /// same graph either way.
     pub fn all(ps: &PointSet, start: Vec<Edge>) -> MwtResult<Self> {
+        let n = ps.len();
+        if !start.is_empty() {
+            let free = free_candidates::free_pairs(ps.points(), &start);
+            let many = free.len() as f64 > FREE_SHARE_FOR_TABLE * pair_count(n) as f64;
+            if !many || CrossingTable::bytes_for(n) > MAX_TABLE_BYTES {
+                return Ok(Self::from_free_pairs(ps, start, free));
+            }
+        }
         let table = CrossingTable::new(ps)?;
         Self::from_table(ps, &table, start)
+    }
+
+    /// As [`Self::all`] without the table: the free pairs
+    /// ([`free_candidates::free_pairs`]) and their mutual conflicts, found
+    /// by a sweep over their bounding boxes (exact: conflicting segments'
+    /// boxes overlap, see the `free_candidates` module doc).
+    pub fn from_free(ps: &PointSet, start: Vec<Edge>) -> Self {
+        let free = free_candidates::free_pairs(ps.points(), &start);
+        Self::from_free_pairs(ps, start, free)
+    }
+
+    fn from_free_pairs(ps: &PointSet, start: Vec<Edge>, free: Vec<Edge>) -> Self {
+        let pairs = free_candidates::conflicting_pairs(ps.points(), &free);
+        let (conflict_off, conflict) = conflict_lists(free.len(), &pairs);
+        Self::assemble(ps, start, free, conflict_off, conflict, true)
     }
 
     /// As [`Self::all`] with a table already built for `ps`.
@@ -180,25 +219,13 @@ impl ConstructionGraph {
                 edges.push(*e);
             }
         }
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); edges.len()];
-        for &(x, y) in &pairs {
-            if (x as usize) < s {
-                continue;
-            }
-            let (a, b) = (new_id[x as usize - s], new_id[y as usize - s]);
-            if a != u32::MAX && b != u32::MAX {
-                lists[a as usize].push(b);
-                lists[b as usize].push(a);
-            }
-        }
-        let mut conflict_off = Vec::with_capacity(edges.len() + 1);
-        let mut conflict = Vec::new();
-        conflict_off.push(0);
-        for mut l in lists {
-            l.sort_unstable();
-            conflict.extend_from_slice(&l);
-            conflict_off.push(conflict.len() as u32);
-        }
+        let kept: Vec<(u32, u32)> = pairs
+            .iter()
+            .filter(|&&(x, _)| (x as usize) >= s)
+            .map(|&(x, y)| (new_id[x as usize - s], new_id[y as usize - s]))
+            .filter(|&(a, b)| a != u32::MAX && b != u32::MAX)
+            .collect();
+        let (conflict_off, conflict) = conflict_lists(edges.len(), &kept);
         Ok(Self::assemble(
             ps,
             start,
@@ -381,14 +408,22 @@ impl ConstructionGraph {
     }
 }
 
-/// Does the open segment e contain a third input point? (grid query, exact test)
-fn passes_through_point(grid: &NeighbourGrid, pts: &[Point], e: Edge) -> bool {
-    let (p, q) = (pts[e.a()], pts[e.b()]);
-    let lo = Point::new(p.x.min(q.x), p.y.min(q.y));
-    let hi = Point::new(p.x.max(q.x), p.y.max(q.y));
-    grid.any_in_box(lo, hi, |r| {
-        r != e.a() && r != e.b() && point_in_segment_interior(p, q, pts[r])
-    })
+/// Sorted adjacency lists (offsets, ids) of k segments from conflicting pairs.
+fn conflict_lists(k: usize, pairs: &[(u32, u32)]) -> (Vec<u32>, Vec<u32>) {
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); k];
+    for &(a, b) in pairs {
+        lists[a as usize].push(b);
+        lists[b as usize].push(a);
+    }
+    let mut conflict_off = Vec::with_capacity(k + 1);
+    let mut conflict = Vec::new();
+    conflict_off.push(0);
+    for mut l in lists {
+        l.sort_unstable();
+        conflict.extend_from_slice(&l);
+        conflict_off.push(conflict.len() as u32);
+    }
+    (conflict_off, conflict)
 }
 
 /// All pairs (x < y) of conflicting segments, found through the grid cells

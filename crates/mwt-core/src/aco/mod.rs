@@ -21,6 +21,7 @@ pub mod candidates;
 pub mod completion;
 pub mod crossing;
 mod defaults;
+mod free_candidates;
 pub mod params;
 pub mod pheromone;
 pub mod rng_graph;

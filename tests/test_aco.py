@@ -227,8 +227,12 @@ def test_rho_one_is_allowed_and_the_core_rejects_an_unknown_weight() -> None:
 def test_bad_points_rejected() -> None:
     with pytest.raises(ValueError, match="duplicate"):
         mwt.solve(np.array([[0, 0], [1, 0], [0, 1], [1, 0]], float), "aco", seed=0)
+    # Without start edges every pair is free and the all-pairs crossing
+    # table's size limit (about n = 340) applies; the RNG start leaves about
+    # 7n free pairs, found without the table.
     with pytest.raises(ValueError, match="crossing table"):
-        _core.AcoInstance(uniform(400, 0), "all", "rng")
+        _core.AcoInstance(uniform(400, 0), "all", "none")
+    assert _core.AcoInstance(uniform(400, 0), "all", "rng").n_candidates < 10 * 400
 
 
 def _ld40() -> list:

@@ -153,8 +153,8 @@ class RunnerConf:
     #: stored runs made by another solver version: error (stop, the default),
     #: rerun them, or keep them
     stale: str = "error"
-    #: per-instance precomputations each solver keeps per process (the ACO's candidate
-    #: edges and crossing table, ~27 MB at n = 160); null: the solver's default (ACO: 8).
+    #: per-instance precomputations each solver keeps per process (the ACO's start and
+    #: candidate edges, ~0.3 MB at n = 160); null: the solver's default (ACO: 8).
     #: Changes no result, only memory and time
     instance_cache: Optional[int] = None  # noqa: UP045
 

@@ -110,8 +110,9 @@ PARAMS = (
         "all",
         choices=("all", "local", "diamond"),
         tunable=False,
-        doc="edges an ant may add: all pairs (n up to ~340), local (Delaunay + 10 nearest "
-        "neighbours) or diamond (diamond-test survivors + Delaunay), for large n",
+        doc="edges an ant may add: all pairs (exact; n up to ~340 with start=none), local "
+        "(Delaunay + 10 nearest neighbours) or diamond (diamond-test survivors + Delaunay), "
+        "for large n",
     ),
     ParamSpec(
         "start",
@@ -134,13 +135,14 @@ PARAMS = (
 #: the others go to each run.
 INSTANCE_PARAMS = ("candidates", "start")
 
-#: Precomputations kept per process by default: an instance of n points takes
-#: O(n^2) memory with candidates=all (about 27 MB at n = 160, 0.2 s to build).
+#: Precomputations kept per process by default: with candidates=all and the
+#: default start=rng an instance of 160 points holds about 0.3 MB and takes
+#: about 10 ms to build (start=none: O(n^2) free edges, 158 MB, 1 s).
 DEFAULT_CACHE_SIZE = 8
 
 #: The per-process cache of :func:`aco_instance` (``CACHE.size`` is settable).
 CACHE: PrecomputeCache[_core.AcoInstance] = PrecomputeCache(
-    DEFAULT_CACHE_SIZE, "ACO precomputation (candidate edges, crossing table, start edges)"
+    DEFAULT_CACHE_SIZE, "ACO precomputation (start edges, candidate edges and their conflicts)"
 )
 
 

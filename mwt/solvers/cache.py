@@ -1,7 +1,7 @@
 """A solver's per-process cache of per-instance precomputations (least recently used out).
 
 A solver whose runs share work that depends only on the instance (the ACO's
-candidate edges and their crossing table) keeps the last ``size`` of them in
+start and candidate edges and their conflicts) keeps the last ``size`` of them in
 one :class:`PrecomputeCache` and declares it in its registration
 (``SolverSpec.cache``). The size is a memory/time trade and changes no
 result: a run gets the same precomputation whether it was kept or rebuilt.

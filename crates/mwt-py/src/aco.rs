@@ -142,7 +142,9 @@ impl PyAcoInstance {
     }
 }
 
-/// Bytes of the all-pairs crossing table for n points (memory planning).
+/// Bytes of the all-pairs crossing table for n points (memory planning). Only
+/// `candidates="all"` with `start="none"` (or start edges leaving more than a
+/// third of the pairs free) builds it; the limit is `MAX_TABLE_BYTES`.
 #[pyfunction]
 pub fn crossing_table_bytes(n: usize) -> PyResult<usize> {
     if n < 3 {

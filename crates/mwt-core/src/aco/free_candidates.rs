@@ -353,6 +353,15 @@ mod tests {
             }
         }
         assert_same_starts(&PointSet::new(pts).unwrap(), &RNG_BETA, "rings");
+        // One line of 20 points and a point just off it; a very thin box
+        // (a grid of one row of cells).
+        let mut pts: Vec<Point> = (0..20).map(|i| Point::new(i as f64, 0.0)).collect();
+        pts.push(Point::new(7.5, 1e-9));
+        assert_same_starts(&PointSet::new(pts).unwrap(), &RNG_BETA, "line");
+        let pts = (0..40)
+            .map(|_| Point::new(rng.random::<f64>() * 1000.0, rng.random::<f64>() * 1e-6))
+            .collect();
+        assert_same_starts(&PointSet::new(pts).unwrap(), &RNG_BETA, "thin box");
         // Tiny sets: a triangle, a triangle with a point on a side, a square.
         for xy in [
             vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)],

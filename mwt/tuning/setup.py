@@ -337,6 +337,12 @@ def prepare(cfg: DictConfig | Mapping[str, Any]) -> TuneSetup:
     for r in plan.runs:
         per_instance.setdefault(r.instance.sha256, []).append(r)
     setup.pairs = racing_order(list(per_instance.values()))
+    # The typed merge of the fixed parameters, once here rather than in the first
+    # trial (a few ms of OmegaConf); the plan above has checked them already.
+    try:
+        setup.setting({})
+    except PlanError as e:
+        raise TuneConfigError(str(e)) from None
     setup.instances = list({inst.sha256: inst for inst, _ in setup.pairs}.values())
     if sampler_conf.get("name") == "grid":
         size = 1

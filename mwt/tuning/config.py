@@ -143,7 +143,7 @@ class TuneConf:
     worker: int = 0
     progress: bool = True
     #: per-instance precomputations the solver keeps per worker (the ACO's candidate edges
-    #: and crossing table, ~27 MB at n = 160); null: the number of training instances
+    #: and their conflicts, ~0.5 MB at n = 160); null: the number of training instances
     #: (at least the solver's default), since every trial cycles over all of them
     instance_cache: Optional[int] = None  # noqa: UP045
     #: tune | validate (`mwt validate-tuning`: only the held-out comparison)

@@ -5,6 +5,7 @@ with the same checks."""
 from __future__ import annotations
 
 import collections
+import json
 from pathlib import Path
 from typing import Any
 
@@ -184,6 +185,8 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
         trial.set_user_attr("runs", 3)
         set_user_attrs(trial, {"runs": 4, "mean_gap_pct": 1.5})
         storage.set_trial_system_attr(trial._trial_id, "note", {"x": [1, 2]})
+        storage.set_trial_system_attr(trial._trial_id, "tag", 1)
+        storage.set_trial_system_attr(trial._trial_id, "tag", [2, "b"])  # replaced
         trial.report(2.5, 0)
         trial.report(float("inf"), 1)  # stored as a flag, read back as inf
         same(trial)
@@ -195,7 +198,14 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
         assert told == reference.get_trial(trial._trial_id)  # completion time and all
         assert told.state == state
         same(trial)
-    assert [t.values for t in reference.get_all_trials(sid)] == [[1.0], [float("inf")], [3.0]]
+    later = study.ask()
+    study.tell(later, 5.0)
+    assert later._trial_id in storage._own  # mirrored until the next listing
+    with pytest.raises(UpdateFinishedTrialError):  # Optuna's check, in the Core write
+        storage.set_trial_system_attr(later._trial_id, "tag", 3)
+    assert storage.get_trial(later._trial_id) == reference.get_trial(later._trial_id)
+    values = [[1.0], [float("inf")], [3.0], [5.0]]
+    assert [t.values for t in reference.get_all_trials(sid)] == values
     # a waiting trial popped by this worker: read once (as Trial reads it), then mirrored
     study.enqueue_trial({"a": 1.0})
     queued = study.ask()
@@ -367,10 +377,18 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
     storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
     study = optuna.create_study(study_name="s", storage=storage)
     trial = study.ask()
-    assert storage._get_stale_trial_ids(study._study_id) == []  # no beat yet: never stale
-    storage.record_heartbeat(trial._trial_id)  # the first beat inserts the row
+    assert storage.heartbeat_recorded(trial._trial_id)  # the ask recorded its first beat
     assert storage._get_stale_trial_ids(study._study_id) == []
     beats = models.TrialHeartbeatModel
+    with backend.engine.begin() as conn:  # the worker died right after its ask
+        conn.execute(
+            sqlalchemy.update(beats).values(
+                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+            )
+        )
+    assert storage._get_stale_trial_ids(study._study_id) == [trial._trial_id]
+    storage.record_heartbeat(trial._trial_id)  # a beat updates the row
+    assert storage._get_stale_trial_ids(study._study_id) == []
     with backend.engine.begin() as conn:  # the worker fell silent a minute ago
         conn.execute(
             sqlalchemy.update(beats).values(
@@ -408,3 +426,92 @@ def test_the_fast_paths_are_off_for_an_untested_optuna_and_the_public_calls_stor
     stored = _study(tmp_path, "sqlite", create=False).get_trials()[0]
     assert stored.params == SETTING and stored.user_attrs == {"worker": "w1"}
     assert trial_states(study) == {TrialState.RUNNING: 1}
+
+
+def test_a_popped_trials_first_heartbeat_is_recorded_with_the_pop(tmp_path):
+    import sqlalchemy
+    from optuna.storages._rdb import models
+
+    from mwt.tuning.worker_cache import WorkerCachedStorage
+
+    quiet_optuna()
+    backend = open_storage(_target(tmp_path, "sqlite"))
+    storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
+    study = optuna.create_study(study_name="s", storage=storage)
+    study.enqueue_trial({"a": 1.0})  # a retried trial is enqueued so: no beat
+    study.get_trials()  # listed (as each ask lists the waiting trials) ...
+    popped = study.ask()  # ... then popped by the conditional update
+    assert popped.suggest_float("a", 0.0, 3.0) == 1.0
+    assert storage.heartbeat_recorded(popped._trial_id)
+    with backend.engine.connect() as conn:
+        rows = conn.execute(sqlalchemy.select(models.TrialHeartbeatModel.trial_id)).all()
+    assert [r.trial_id for r in rows] == [popped._trial_id]
+
+
+def _beats(tmp_path: Path, trial_id: int) -> list[float]:
+    """The heartbeat times of a journal trial recorded so far (read from the file)."""
+    from mwt.tuning.storage import HEARTBEAT_ATTR
+
+    journal = (tmp_path / "journal.log").read_text().splitlines()
+    return [
+        json.loads(line)["system_attr"][HEARTBEAT_ATTR]
+        for line in journal
+        if HEARTBEAT_ATTR in line and json.loads(line)["trial_id"] == trial_id
+    ]
+
+
+def test_one_heartbeat_thread_beats_for_each_trial_while_it_runs_and_not_after(tmp_path):
+    import threading
+    import time
+
+    from mwt.tuning.storage import Heartbeat
+
+    target = StorageTarget("journal", str(tmp_path / "journal.log"), 1, 3, 3)  # beat every 1 s
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    beat = Heartbeat(study._storage)
+    first, second = study.ask(), study.ask()
+    before = threading.active_count()
+    t0 = time.time()
+    with beat.beating(first._trial_id):  # a long trial
+        time.sleep(2.5)
+    ended = time.time()
+    thread = beat._thread
+    beats = _beats(tmp_path, first._trial_id)
+    assert len(beats) == 3 and t0 <= beats[0] < t0 + 0.5  # at once, then every second
+    assert all(0.9 < b - a < 1.5 for a, b in zip(beats, beats[1:], strict=False)), beats
+    assert beats[-1] <= ended
+    with beat.beating(second._trial_id, first_recorded=True):  # next beat in a second
+        time.sleep(1.3)
+    assert beat._thread is thread and threading.active_count() == before + 1  # the same thread
+    time.sleep(1.2)  # both trials ended: no beat for either
+    assert _beats(tmp_path, first._trial_id) == beats
+    assert len(_beats(tmp_path, second._trial_id)) == 1
+    beat.close()
+    assert not thread.is_alive()
+
+
+def test_the_trial_lock_excludes_other_processes(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from mwt.tuning.storage import _file_lock
+
+    path = tmp_path / "sub" / "x.lock"  # its folder is made when missing
+    script = (
+        "import sys, time; from pathlib import Path; from mwt.tuning.storage import _file_lock\n"
+        "print('waiting', flush=True)\n"
+        "with _file_lock(Path(sys.argv[1])): print(time.time(), flush=True)\n"
+    )
+    with _file_lock(path):
+        other = subprocess.Popen(
+            [sys.executable, "-c", script, str(path)], stdout=subprocess.PIPE, text=True
+        )
+        assert other.stdout is not None
+        assert other.stdout.readline() == "waiting\n"
+        time.sleep(0.5)
+        released = time.time()
+    taken = float(other.stdout.readline())
+    assert other.wait(timeout=60) == 0
+    assert taken >= released

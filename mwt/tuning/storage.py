@@ -22,7 +22,9 @@ adds it through the same Optuna interface.
 from __future__ import annotations
 
 import contextlib
+import errno
 import hashlib
+import os
 import threading
 import time
 import warnings
@@ -231,26 +233,68 @@ def _sqlite_connector(path: Path) -> Callable[[], Any]:
     return connect
 
 
-@contextlib.contextmanager
-def heartbeat(storage: Any, trial_id: int) -> Iterator[None]:
-    """Record the trial's heartbeat every interval while the block runs (a thread)."""
-    interval = storage.get_heartbeat_interval()
-    stop = threading.Event()
+class Heartbeat:
+    """Records the heartbeat of the trial a worker runs, every interval, from one
+    thread that lives as long as the worker (started with its first trial).
 
-    def beat() -> None:
-        while True:
-            with contextlib.suppress(Exception):  # a missed beat is retried next interval
-                storage.record_heartbeat(trial_id)
-            if stop.wait(interval):
-                return
+    A thread per trial cost its start and join every trial (0.2-2.5 ms of wall
+    time: the new thread takes the GIL for its first beat as the trial starts).
+    The thread records a beat holding the lock that :meth:`beating` takes to
+    change the trial, so no beat of a trial is written once its block has
+    ended (a beat in flight is waited for, as joining the thread waited for it).
+    """
 
-    thread = threading.Thread(target=beat, name=f"heartbeat-{trial_id}", daemon=True)
-    thread.start()
-    try:
-        yield
-    finally:
-        stop.set()
-        thread.join()
+    def __init__(self, storage: Any) -> None:
+        self._storage = storage
+        self._interval = float(storage.get_heartbeat_interval())
+        self._changed = threading.Condition()
+        self._trial: int | None = None
+        self._due = 0.0  # time.monotonic() of the trial's next beat
+        self._closed = False
+        self._thread: threading.Thread | None = None
+
+    @contextlib.contextmanager
+    def beating(self, trial_id: int, first_recorded: bool = False) -> Iterator[None]:
+        """Record ``trial_id``'s heartbeat every interval while the block runs: the first
+        at once, or an interval from now if the storage recorded it when the trial
+        started (``first_recorded``)."""
+        with self._changed:
+            if self._closed:
+                raise RuntimeError("the heartbeat is closed")
+            self._trial = trial_id
+            self._due = time.monotonic() + (self._interval if first_recorded else 0.0)
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._beat, name="heartbeat", daemon=True)
+                self._thread.start()
+            self._changed.notify()
+        try:
+            yield
+        finally:
+            with self._changed:  # waits for a beat in flight
+                self._trial = None
+
+    def close(self) -> None:
+        """Stop the thread (after a beat in flight)."""
+        with self._changed:
+            self._closed = True
+            self._trial = None
+            self._changed.notify()
+        if self._thread is not None:
+            self._thread.join()
+
+    def _beat(self) -> None:
+        with self._changed:
+            while not self._closed:
+                if self._trial is None:
+                    self._changed.wait()
+                    continue
+                wait = self._due - time.monotonic()
+                if wait > 0:
+                    self._changed.wait(wait)
+                    continue
+                with contextlib.suppress(Exception):  # a missed beat is retried next interval
+                    self._storage.record_heartbeat(self._trial)
+                self._due = time.monotonic() + self._interval
 
 
 def fail_stale_trials(study: optuna.Study) -> None:
@@ -265,11 +309,51 @@ def fail_stale_trials(study: optuna.Study) -> None:
 
 @contextlib.contextmanager
 def _file_lock(path: Path) -> Iterator[None]:
-    from filelock import FileLock
+    """An exclusive lock on the file ``path`` (created if missing), released by the
+    kernel if the holder dies: ``flock``, else what ``filelock`` does there."""
+    fd = _flocked(path)
+    if fd is None:
+        from filelock import FileLock
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with FileLock(str(path)):  # flock: released by the kernel if the holder dies
+        with FileLock(str(path)):
+            yield
+        return
+    try:
         yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def _flocked(path: Path) -> int | None:
+    """A descriptor of ``path`` holding an exclusive ``flock`` (waits for it), or None
+    where there is no ``flock`` (not a POSIX platform, or a filesystem without it:
+    every worker on it is then in the same case).
+
+    ``flock`` itself costs about 10 us, where ``filelock.FileLock`` takes 300-500 us
+    per acquisition (its registry and fork bookkeeping) and polls a held lock
+    every 50 ms. It locks an open file, so it excludes threads of one process too.
+    """
+    try:
+        import fcntl
+    except ImportError:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return None
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    except FileNotFoundError:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)  # an interrupted wait is retried (PEP 475)
+    except OSError as e:
+        os.close(fd)
+        if e.errno == errno.ENOSYS:
+            return None
+        raise
+    except BaseException:  # Ctrl-C while waiting
+        os.close(fd)
+        raise
+    return fd
 
 
 def _lock_key(name: str) -> int:

@@ -18,6 +18,7 @@ with the resolved config (JSON) on stdin.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -38,7 +39,7 @@ from mwt.solvers.cache import instance_cache
 from mwt.tuning.racing import Race, TrialError
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
-from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+from mwt.tuning.storage import Heartbeat, TrialLock, fail_stale_trials, open_storage
 from mwt.tuning.worker_cache import WorkerCachedStorage, fast_paths, trial_states
 
 log = logging.getLogger(__name__)
@@ -145,8 +146,12 @@ def run_worker(
     stale_every = float(setup.storage.heartbeat_interval)
     stale_looked = -math.inf
     # Every trial cycles over all training instances: keep all their precomputations
-    # (else each run of a short budget would rebuild its instance).
-    with instance_cache([setup.solver.name], setup.cache_size):
+    # (else each run of a short budget would rebuild its instance). One heartbeat
+    # thread beats for whichever trial the worker runs.
+    with (
+        instance_cache([setup.solver.name], setup.cache_size),
+        contextlib.closing(Heartbeat(study._storage)) as beat,
+    ):
         while True:
             with lock.held():
                 c = counts(study)
@@ -167,7 +172,7 @@ def run_worker(
                     on_trial(study, None)
                 time.sleep(poll)  # others' trials run; one may die and come back as a retry
                 continue
-            frozen = _run_trial(study, trial, race)
+            frozen = _run_trial(study, trial, race, beat)
             report.trials += 1
             if frozen.state == TrialState.FAIL:
                 report.failed += 1
@@ -188,11 +193,17 @@ def run_worker(
     return report
 
 
-def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTrial:
+def _run_trial(
+    study: optuna.Study, trial: optuna.Trial, race: Race, beat: Heartbeat
+) -> FrozenTrial:
     """Race one trial under its heartbeat and tell its outcome."""
     storage = study._storage  # the storage the study was loaded with
+    # the worker's cache records the first beat with the trial (the ask made or popped it)
+    recorded = isinstance(storage, WorkerCachedStorage) and storage.heartbeat_recorded(
+        trial._trial_id
+    )
     value: float | None = None
-    with heartbeat(storage, trial._trial_id):
+    with beat.beating(trial._trial_id, first_recorded=recorded):
         try:
             value = race.objective(trial)
             state = TrialState.COMPLETE

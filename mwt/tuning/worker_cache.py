@@ -98,6 +98,9 @@ class WorkerCachedStorage(_CachedStorage):
         self._own: set[int] = set()
         #: ids of the waiting trials cached as read from the database
         self._read_waiting: set[int] = set()
+        #: ids of the trials whose first heartbeat this storage recorded as it made or
+        #: popped them
+        self._beaten: set[int] = set()
         self._mirrors = _mirrorable(backend)
 
     def none_waiting(self) -> None:
@@ -108,6 +111,16 @@ class WorkerCachedStorage(_CachedStorage):
         Only lock holders make waiting trials during a study (the stale-trial
         retries); one enqueued by hand meanwhile waits for the next ask."""
         self._none_waiting = True
+
+    def heartbeat_recorded(self, trial_id: int) -> bool:
+        """Whether the trial's first heartbeat was recorded in the transaction that made
+        or popped it (the worker's next beat is then due an interval later).
+
+        Optuna's stale check passes over a running trial without a heartbeat, so
+        a worker killed between its ask and a first beat of its own would leave
+        a trial that runs for ever; recorded with the trial, it cannot."""
+        with self._lock:
+            return trial_id in self._beaten
 
     # -- reads ----------------------------------------------------------------------
 
@@ -190,6 +203,7 @@ class WorkerCachedStorage(_CachedStorage):
             if trial is not None:
                 self._studies.setdefault(study_id, _StudyInfo())
                 self._add_trials_to_cache(study_id, [trial])
+                self._beaten.add(trial_id)
             self._fresh = trial_id  # Trial.__init__ reads it next
             self._own.add(trial_id)  # cached as inserted: running, nothing else
         return trial_id
@@ -197,7 +211,8 @@ class WorkerCachedStorage(_CachedStorage):
     def _insert_trial(self, study_id: int) -> FrozenTrial:
         """The rows of ``RDBStorage.create_new_trial`` without a template, with SQLAlchemy
         Core: the study row locked (where the database can), the trial inserted
-        running, then numbered by the study's trials before it, in one transaction."""
+        running, then numbered by the study's trials before it, and its first
+        heartbeat (``RDBStorage.record_heartbeat``'s row), in one transaction."""
         import types
         from datetime import datetime
 
@@ -214,6 +229,7 @@ class WorkerCachedStorage(_CachedStorage):
             ).inserted_primary_key[0]
             number = conn.execute(sql.count_before, {"sid": study_id, "tid": trial_id}).scalar_one()
             conn.execute(sql.number, {"tid": trial_id, "p_number": number})
+            conn.execute(sql.first_beat, {"p_tid": trial_id})  # a new trial has no beat row
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
                 row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         return FrozenTrial(
@@ -250,10 +266,38 @@ class WorkerCachedStorage(_CachedStorage):
             self._mirror_rows(trial_id, [], {key: value})
 
     def set_trial_system_attr(self, trial_id: int, key: str, value: Any) -> None:
+        with self._lock:
+            own = trial_id in self._own and self._mirrors
+            fresh = own and key not in self._cached(trial_id).system_attrs
         with self._mirror_on_success(trial_id):
-            super().set_trial_system_attr(trial_id, key, value)
+            if own:  # the constant liar's relative parameters: each trial after the startup
+                self._write_system_attr(trial_id, key, value, fresh)
+            else:
+                super().set_trial_system_attr(trial_id, key, value)
         with self._lock:
             self._change(trial_id, lambda t: t.system_attrs.update({key: _as_read(value)}))
+
+    def _write_system_attr(self, trial_id: int, key: str, value: Any, fresh: bool) -> None:
+        """The row of ``RDBStorage.set_trial_system_attr`` with its check (the trial exists
+        and is updatable), in one transaction of 2-3 prebuilt statements (Optuna's
+        ORM session and upsert statement, built per call, take about 3 ms);
+        ``fresh``: the trial has no row of ``key`` (the mirror knows)."""
+        import json
+
+        from optuna.storages._rdb import models
+
+        sql = _sql()
+        with self._backend.engine.begin() as conn:
+            state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
+            if state is None:
+                raise KeyError(models.NOT_FOUND_MSG)
+            self._backend.check_trial_is_updatable(trial_id, state)
+            if not fresh:
+                conn.execute(sql.delete_system_attr, {"tid": trial_id, "key": key})
+            conn.execute(
+                sql.insert_system_attr,
+                {"trial_id": trial_id, "key": key, "value_json": json.dumps(value)},
+            )
 
     def set_trial_intermediate_value(
         self, trial_id: int, step: int, intermediate_value: float
@@ -465,7 +509,8 @@ class WorkerCachedStorage(_CachedStorage):
         """``RDBStorage.set_trial_state_values(trial_id, RUNNING)`` of a waiting trial,
         as one conditional update (running from now if it is still waiting; False
         if another worker took it; Optuna's ``UpdateFinishedTrialError`` if it is
-        finished); the popped trial is then mirrored from the cached waiting one."""
+        finished), with the trial's first heartbeat; the popped trial is then
+        mirrored from the cached waiting one."""
         import types
         from datetime import datetime
 
@@ -484,10 +529,13 @@ class WorkerCachedStorage(_CachedStorage):
                     raise KeyError(models.NOT_FOUND_MSG)
                 self._backend.check_trial_is_updatable(trial_id, found)
                 return False  # running: another worker popped it
+            if not conn.execute(sql.beat, {"tid": trial_id}).rowcount:  # its first beat
+                conn.execute(sql.first_beat, {"p_tid": trial_id})
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
                 row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         started = vars(t)["datetime_start"].fget(row)
         with self._lock:
+            self._beaten.add(trial_id)
             if trial_id in self._read_waiting:  # the cached trial is the waiting one
                 self._read_waiting.discard(trial_id)
                 self._own.add(trial_id)
@@ -542,7 +590,7 @@ def _sql() -> Any:
             .where(s.study_id == p("sid"))
         )
 
-    v, beats = m.TrialValueModel, m.TrialHeartbeatModel
+    v, beats, system = m.TrialValueModel, m.TrialHeartbeatModel, m.TrialSystemAttributeModel
     return types.SimpleNamespace(
         states=sa.select(t.state, sa.func.count()).where(t.study_id == p("sid")).group_by(t.state),
         study_for_update=sa.select(s.study_id).where(s.study_id == p("sid")).with_for_update(),
@@ -570,6 +618,10 @@ def _sql() -> Any:
         delete_values=sa.delete(v).where(v.trial_id == p("tid"), v.objective < p("n")),
         insert_values=sa.insert(v),
         insert_report=sa.insert(m.TrialIntermediateValueModel),
+        delete_system_attr=sa.delete(system).where(
+            system.trial_id == p("tid"), system.key == p("key")
+        ),
+        insert_system_attr=sa.insert(system),
         listing=listing(t.trial_id > p("above")),
         listing_ids=listing(
             sa.or_(t.trial_id.in_(p("ids", expanding=True)), t.trial_id > p("above"))
@@ -601,7 +653,10 @@ def _mirrorable(backend: Any) -> bool:
         and hasattr(backend, "_get_trials")
         and hasattr(models, "NOT_FOUND_MSG")
         and hasattr(models, "TrialHeartbeatModel")
-        and all(hasattr(models, m) for m in ("TrialModel", "StudyModel", "TrialValueModel"))
+        and all(
+            hasattr(models, m)
+            for m in ("TrialModel", "StudyModel", "TrialValueModel", "TrialSystemAttributeModel")
+        )
         and hasattr(models.TrialIntermediateValueModel, "stored_repr_to_intermediate_value")
         and all(hasattr(models.TrialModel, f"_datetime_{w}_utc") for w in ("start", "complete"))
         and all(

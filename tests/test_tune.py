@@ -208,7 +208,15 @@ def test_the_storage_fast_paths_give_the_trials_of_optunas_public_calls(
     def sequence(base):
         run_tuning(compose_tune(base, over))
         return [
-            (t.number, t.state, t.params, t.distributions, t.values, t.intermediate_values)
+            (
+                t.number,
+                t.state,
+                t.params,
+                t.distributions,
+                t.values,
+                t.intermediate_values,
+                t.system_attrs,  # the constant liar's relative parameters
+            )
             for t in load_study(base, TINY).trials
         ]
 
@@ -216,6 +224,7 @@ def test_the_storage_fast_paths_give_the_trials_of_optunas_public_calls(
     monkeypatch.setenv("MWT_OPTUNA_FAST", "0")
     assert fast == sequence(tmp_path / "public")
     assert len({repr(t[2]) for t in fast}) == 7
+    assert sum("tpe:relative_params:0" in t[6] for t in fast) == 5  # after the 2 random ones
     if pruner == "median":
         assert all(len(t[5]) > 0 for t in fast)  # reported each run
 

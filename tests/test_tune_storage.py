@@ -515,3 +515,32 @@ def test_the_trial_lock_excludes_other_processes(tmp_path):
     taken = float(other.stdout.readline())
     assert other.wait(timeout=60) == 0
     assert taken >= released
+
+
+def test_the_samplers_system_attributes_are_written_with_the_parameters(tmp_path):
+    study, storage, _ = _worker_cache(tmp_path)
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    key = "tpe:relative_params:0"  # the constant liar's, after the 2 startup trials
+    for value in (1.0, 2.0):
+        trial = study.ask()
+        with one_transaction(trial, {"worker": "w"}):
+            _suggest(trial)
+        study.tell(trial, value)
+    trial = study.ask()
+    with one_transaction(trial, {"worker": "w"}):
+        _suggest(trial)
+        assert storage._holding[trial._trial_id].keys() == {key}  # held back ...
+        assert key not in reference.get_trial(trial._trial_id).system_attrs
+    assert key in reference.get_trial(trial._trial_id).system_attrs  # ... written with them
+    assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
+    study.tell(trial, 3.0)
+    failing = study.ask()
+    with pytest.raises(RuntimeError, match="boom"), one_transaction(failing, {"worker": "w"}):
+        failing.suggest_float("a", 0.0, 3.0)
+        raise RuntimeError("boom")
+    stored = reference.get_trial(failing._trial_id)  # what Optuna would have written
+    assert stored.params == {} and stored.user_attrs == {"worker": "w"}
+    assert key in stored.system_attrs
+    assert storage.get_trial(failing._trial_id) == stored
+    assert not storage._holding
+    assert storage.get_all_trials(study._study_id) == reference.get_all_trials(study._study_id)

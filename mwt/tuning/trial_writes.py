@@ -23,8 +23,9 @@ from optuna.trial import TrialState
 
 from mwt.tuning.worker_cache import WorkerCachedStorage, fast_paths, rdb_backend
 
-#: (trial id, [(parameter, internal value, distribution)], user attributes) -> None
-Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any]], None]
+#: (trial id, [(parameter, internal value, distribution)], user attributes,
+#: system attributes) -> None
+Writer = Callable[[int, list[tuple[str, float, Any]], dict[str, Any], dict[str, Any]], None]
 
 
 def _writer(storage: Any) -> Writer | None:
@@ -55,7 +56,7 @@ def set_user_attrs(trial: optuna.Trial, attrs: dict[str, Any]) -> None:
         for k, v in attrs.items():
             trial.set_user_attr(k, v)
         return
-    write(trial._trial_id, [], attrs)
+    write(trial._trial_id, [], attrs, {})
     trial._cached_frozen_trial.user_attrs.update(attrs)  # what Trial.set_user_attr keeps
 
 
@@ -87,6 +88,12 @@ def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None
     they could read before its first suggestion either way, and each
     parameter is suggested once. If the block raises, nothing of it is
     written but ``attrs``.
+
+    On the worker's cache the system attributes that the sampler writes to
+    the trial during the block (the TPE's constant liar: its relative
+    parameters, at the first suggestion) are written with the rows too
+    (:meth:`WorkerCachedStorage.holding_system_attrs`); if the block raises,
+    they are written before ``attrs``.
     """
     storage = trial.storage
     write = _writer(storage)
@@ -96,16 +103,24 @@ def one_transaction(trial: optuna.Trial, attrs: dict[str, Any]) -> Iterator[None
             trial.set_user_attr(k, v)
         return
     buffer = _ParamBuffer(storage)
+    holding = (
+        storage.holding_system_attrs(trial._trial_id)
+        if isinstance(storage, WorkerCachedStorage)
+        else contextlib.nullcontext({})
+    )
     trial.storage = buffer  # type: ignore[assignment]  # what Trial._suggest writes through
     try:
-        yield
+        with holding as system:
+            yield
     except BaseException:
         trial.storage = storage
+        for k, v in system.items():  # as the sampler would have written them
+            storage.set_trial_system_attr(trial._trial_id, k, v)
         for k, v in attrs.items():
             trial.set_user_attr(k, v)
         raise
     trial.storage = storage
-    write(trial._trial_id, buffer.params, attrs)
+    write(trial._trial_id, buffer.params, attrs, system)
     trial._cached_frozen_trial.user_attrs.update(attrs)
 
 
@@ -114,9 +129,11 @@ def _journal_write(
     trial_id: int,
     params: list[tuple[str, float, Any]],
     attrs: dict[str, Any],
+    system: dict[str, Any],
 ) -> None:
-    """The journal lines of ``set_trial_param`` and ``set_trial_user_attr``, in one
-    append (one lock, one fsync); replaying them makes Optuna's checks."""
+    """The journal lines of ``set_trial_param``, ``set_trial_user_attr`` and
+    ``set_trial_system_attr``, in one append (one lock, one fsync); replaying
+    them makes Optuna's checks."""
     from optuna.distributions import distribution_to_json
     from optuna.storages.journal._storage import JournalOperation
 
@@ -141,6 +158,15 @@ def _journal_write(
         }
         for k, v in attrs.items()
     ]
+    logs += [
+        {
+            "op_code": JournalOperation.SET_TRIAL_SYSTEM_ATTR,
+            "worker_id": worker,
+            "trial_id": trial_id,
+            "system_attr": {k: v},
+        }
+        for k, v in system.items()
+    ]
     if not logs:
         return
     with storage._thread_lock:
@@ -154,16 +180,18 @@ def _cached_rdb_write(
     trial_id: int,
     params: list[tuple[str, float, Any]],
     attrs: dict[str, Any],
+    system: dict[str, Any],
 ) -> None:
     """:func:`_write_rows` with the distributions ``_CachedStorage`` has checked."""
     with storage._lock:
         study_id, _ = storage._trial_id_to_study_id_and_number[trial_id]
         known = storage._studies[study_id].param_distribution
-        fresh = None  # the attribute keys the trial is known not to have
+        fresh = None  # the user and system attribute keys the trial is known not to have
         if isinstance(storage, WorkerCachedStorage) and trial_id in storage._own:
-            fresh = set(attrs) - set(storage._cached(trial_id).user_attrs)
+            mirror = storage._cached(trial_id)
+            fresh = (set(attrs) - set(mirror.user_attrs), set(system) - set(mirror.system_attrs))
         try:
-            _write_rows(backend, trial_id, params, attrs, known, fresh)
+            _write_rows(backend, trial_id, params, attrs, known, fresh, system)
         except BaseException:
             if isinstance(storage, WorkerCachedStorage):
                 storage._own.discard(trial_id)  # the database decides
@@ -171,7 +199,7 @@ def _cached_rdb_write(
         for name, _, dist in params:
             known.setdefault(name, dist)
         if isinstance(storage, WorkerCachedStorage):
-            storage._mirror_rows(trial_id, params, attrs)
+            storage._mirror_rows(trial_id, params, attrs, system)
 
 
 def _rows_writable(backend: RDBStorage) -> bool:
@@ -180,7 +208,12 @@ def _rows_writable(backend: RDBStorage) -> bool:
         from optuna.storages._rdb import models
     except ImportError:
         return False
-    tables = ("TrialModel", "TrialParamModel", "TrialUserAttributeModel")
+    tables = (
+        "TrialModel",
+        "TrialParamModel",
+        "TrialUserAttributeModel",
+        "TrialSystemAttributeModel",
+    )
     return (
         hasattr(backend, "engine")
         and hasattr(backend, "check_trial_is_updatable")
@@ -194,14 +227,16 @@ def _write_rows(
     params: list[tuple[str, float, Any]],
     attrs: dict[str, Any],
     known: dict[str, Any],
-    fresh: set[str] | None = None,
+    fresh: tuple[set[str], set[str]] | None = None,
+    system: dict[str, Any] | None = None,
 ) -> None:
-    """Insert a trial's parameter rows and upsert its user attribute rows in one
-    transaction: the rows and checks of ``RDBStorage.set_trial_param`` and
-    ``set_trial_user_attr`` (the trial exists and is updatable; a parameter's
-    distribution is compatible with the study's earlier one, ``known`` holding
-    those already checked; ``fresh``, attribute keys the trial has no row of: the
-    mirror of a worker's own trial knows), in 2-5 statements instead of 4-6 per row."""
+    """Insert a trial's parameter rows and upsert its user (and ``system``) attribute
+    rows in one transaction: the rows and checks of ``RDBStorage.set_trial_param``,
+    ``set_trial_user_attr`` and ``set_trial_system_attr`` (the trial exists and
+    is updatable; a parameter's distribution is compatible with the study's
+    earlier one, ``known`` holding those already checked; ``fresh``, the user
+    and system attribute keys the trial has no row of: the mirror of a
+    worker's own trial knows), in 2-5 statements instead of 4-6 per row."""
     import json
 
     import sqlalchemy
@@ -239,15 +274,20 @@ def _write_rows(
             )
         if new:
             conn.execute(sql.insert_params, new)
-        if attrs:
-            replaced = [k for k in attrs if fresh is None or k not in fresh]
+        for which, rows_of, delete, insert in (
+            (0, attrs, sql.delete_attrs, sql.insert_attrs),
+            (1, system or {}, sql.delete_system_attrs, sql.insert_system_attrs),
+        ):
+            if not rows_of:
+                continue
+            replaced = [k for k in rows_of if fresh is None or k not in fresh[which]]
             if replaced:
-                conn.execute(sql.delete_attrs, {"tid": trial_id, "keys": replaced})
+                conn.execute(delete, {"tid": trial_id, "keys": replaced})
             conn.execute(
-                sql.insert_attrs,
+                insert,
                 [
                     {"trial_id": trial_id, "key": k, "value_json": json.dumps(v)}
-                    for k, v in attrs.items()
+                    for k, v in rows_of.items()
                 ],
             )
 
@@ -260,7 +300,12 @@ def _rows_sql() -> Any:
     import sqlalchemy as sa
     from optuna.storages._rdb import models as m
 
-    t, user, p = m.TrialModel, m.TrialUserAttributeModel, sa.bindparam
+    t, user, system, p = (
+        m.TrialModel,
+        m.TrialUserAttributeModel,
+        m.TrialSystemAttributeModel,
+        sa.bindparam,
+    )
     return types.SimpleNamespace(
         trial=sa.select(t.state, t.study_id).where(t.trial_id == p("tid")),
         insert_params=sa.insert(m.TrialParamModel),
@@ -268,4 +313,8 @@ def _rows_sql() -> Any:
             user.trial_id == p("tid"), user.key.in_(p("keys", expanding=True))
         ),
         insert_attrs=sa.insert(user),
+        delete_system_attrs=sa.delete(system).where(
+            system.trial_id == p("tid"), system.key.in_(p("keys", expanding=True))
+        ),
+        insert_system_attrs=sa.insert(system),
     )

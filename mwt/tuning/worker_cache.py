@@ -98,6 +98,8 @@ class WorkerCachedStorage(_CachedStorage):
         self._own: set[int] = set()
         #: ids of the waiting trials cached as read from the database
         self._read_waiting: set[int] = set()
+        #: the system attributes held back by holding_system_attrs, by trial id
+        self._holding: dict[int, dict[str, Any]] = {}
         #: ids of the trials whose first heartbeat this storage recorded as it made or
         #: popped them
         self._beaten: set[int] = set()
@@ -265,8 +267,29 @@ class WorkerCachedStorage(_CachedStorage):
         with self._lock:
             self._mirror_rows(trial_id, [], {key: value})
 
+    @contextlib.contextmanager
+    def holding_system_attrs(self, trial_id: int) -> Iterator[dict[str, Any]]:
+        """Hold back this process's writes of the trial's system attributes during the
+        block, into the dict it yields (:func:`one_transaction` writes them with the
+        trial's parameters); the trial's, if it is this worker's own, else nothing
+        is held."""
+        held: dict[str, Any] = {}
+        with self._lock:
+            if trial_id in self._own and self._mirrors and trial_id not in self._holding:
+                self._holding[trial_id] = held
+        try:
+            yield held
+        finally:
+            with self._lock:
+                if self._holding.get(trial_id) is held:
+                    del self._holding[trial_id]
+
     def set_trial_system_attr(self, trial_id: int, key: str, value: Any) -> None:
         with self._lock:
+            held = self._holding.get(trial_id)
+            if held is not None:  # written with the trial's parameters
+                held[key] = value
+                return
             own = trial_id in self._own and self._mirrors
             fresh = own and key not in self._cached(trial_id).system_attrs
         with self._mirror_on_success(trial_id):
@@ -471,9 +494,13 @@ class WorkerCachedStorage(_CachedStorage):
         self._studies[study_id].trials[number] = copied
 
     def _mirror_rows(
-        self, trial_id: int, params: list[tuple[str, float, Any]], attrs: dict[str, Any]
+        self,
+        trial_id: int,
+        params: list[tuple[str, float, Any]],
+        attrs: dict[str, Any],
+        system: dict[str, Any] | None = None,
     ) -> None:
-        """Mirror parameters (internal values) and user attributes just written."""
+        """Mirror parameters (internal values), user and system attributes just written."""
         from optuna.distributions import distribution_to_json, json_to_distribution
 
         def write(t: FrozenTrial) -> None:
@@ -483,6 +510,8 @@ class WorkerCachedStorage(_CachedStorage):
                 t.params[name] = stored.to_external_repr(float(value))
             for k, v in attrs.items():
                 t.user_attrs[k] = _as_read(v)
+            for k, v in (system or {}).items():
+                t.system_attrs[k] = _as_read(v)
 
         self._change(trial_id, write)
 

@@ -337,11 +337,16 @@ def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):
     assert study.ask().suggest_float("a", 0.0, 3.0) == 1.0
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("kind", [*KINDS, "worker_cache"])
 def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind):
     from mwt.tuning.worker import tell
 
-    study = _study(tmp_path, kind)
+    mirrored = kind == "worker_cache"
+    if mirrored:
+        study, _, _ = _worker_cache(tmp_path)
+        kind = "sqlite"  # read back through Optuna's own storage
+    else:
+        study = _study(tmp_path, kind)
     cases = [(TrialState.COMPLETE, 1.5), (TrialState.PRUNED, None), (TrialState.FAIL, None)]
     for state, value in cases:
         trial = study.ask()
@@ -357,6 +362,7 @@ def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind
             assert getattr(told, field) == getattr(stored, field), field
         assert told.datetime_start == stored.datetime_start
         assert stored.datetime_complete is not None and told.datetime_complete is not None
+        assert told == stored or not mirrored  # the mirror: completion time and all
     with pytest.raises(ValueError, match="Cannot tell a COMPLETE trial"):  # Optuna's check
         tell(study, _asked(study, 0), 1.0, TrialState.COMPLETE)
 

@@ -224,23 +224,26 @@ def tell(
     """``study.tell(trial, value, state=state)``, without its read-back of the trial.
 
     ``Study.tell`` checks and stores the outcome (Optuna's ``_tell_with_warning``),
-    then reads the whole trial back from the storage to return it. On an RDB
-    storage the worker's cache mirrors its own trials (:class:`WorkerCachedStorage`):
-    both reads are answered from the mirror and this is ``Study.tell``. On
-    the others this returns the trial as this worker knows it instead: its
-    number, parameters, attributes and reports, and the state and values told
-    (the completion time is this process's clock). The worker only logs it and
-    shows it in the progress bar.
+    then reads the whole trial back from the storage and returns a deep copy.
+    On an RDB storage the worker's cache mirrors its own trials
+    (:class:`WorkerCachedStorage`): both reads are answered from the mirror,
+    and this returns the storage's finished trial itself (Optuna's cache keeps
+    it for good), not a copy. On the others this returns the trial as this
+    worker knows it instead: its number, parameters, attributes and reports,
+    and the state and values told (the completion time is this process's
+    clock). The worker only reads it (its log and the progress bar).
     """
     try:
         from optuna.study._tell import _tell_with_warning
     except ImportError:  # another Optuna: its public call
         return study.tell(trial, value, state=state)
-    if not fast_paths() or isinstance(study._storage, WorkerCachedStorage):
+    if not fast_paths():
         return study.tell(trial, value, state=state)
     told, values, _ = _tell_with_warning(
         study=study, trial=trial, value_or_values=value, state=state
     )
+    if isinstance(study._storage, WorkerCachedStorage):
+        return study._storage.get_trial(trial._trial_id)  # what Study.tell deep-copies
     known = trial._cached_frozen_trial
     return FrozenTrial(
         number=trial.number,

@@ -550,3 +550,85 @@ def test_the_samplers_system_attributes_are_written_with_the_parameters(tmp_path
     assert storage.get_trial(failing._trial_id) == stored
     assert not storage._holding
     assert storage.get_all_trials(study._study_id) == reference.get_all_trials(study._study_id)
+
+
+def test_the_sqlite_driver_runs_the_prebuilt_statements_as_sqlalchemy_does(tmp_path):
+    import sqlite3
+    from datetime import datetime
+
+    import sqlalchemy
+
+    from mwt.tuning import sqlite_driver
+    from mwt.tuning.trial_writes import _rows_sql
+    from mwt.tuning.worker_cache import _sql
+
+    study = _study(tmp_path, "sqlite")
+    for value in (1.0, None):
+        trial = study.ask()
+        _suggest(trial)
+        trial.set_user_attr("runs", 3)
+        study.tell(trial, value, state=TrialState.COMPLETE if value else TrialState.PRUNED)
+    study.ask()
+    study.enqueue_trial({"a": 1.0})
+    (tmp_path / "b").mkdir()
+    with sqlite3.connect(tmp_path / "b" / "optuna.db") as copy:  # a copy with its WAL's rows
+        sqlite3.connect(tmp_path / "optuna.db").backup(copy)
+    engines = [open_storage(_target(p, "sqlite")).engine for p in (tmp_path, tmp_path / "b")]
+    sql, rows, when = _sql(), _rows_sql(), datetime(2026, 12, 24, 3, 4, 5, 678901)
+    steps: list[tuple[Any, Any]] = [
+        (sql.states, {"sid": 1}),
+        (sql.study_for_update, {"sid": 1}),
+        (sql.insert_trial, {"p_sid": 1, "p_when": when}),
+        (sql.count_before, {"sid": 1, "tid": 5}),
+        (sql.number, {"tid": 5, "p_number": 4}),
+        (sql.first_beat, {"p_tid": 5}),
+        (sql.beat, {"tid": 5}),
+        (sql.state, {"tid": 3}),
+        (sql.started, {"tid": 1}),
+        (sql.listing, {"sid": 1, "above": 1}),
+        (sql.listing_ids, {"sid": 1, "above": 3, "ids": [1, 3]}),
+        (sql.pop, {"tid": 4, "p_when": when}),
+        (sql.pop, {"tid": 4, "p_when": when}),  # not waiting any more: no row
+        (sql.finish, {"tid": 3, "p_state": TrialState.FAIL, "p_when": when}),
+        (sql.finish, {"tid": 1, "p_state": TrialState.FAIL, "p_when": when}),  # finished
+        (
+            sql.insert_values,
+            [{"trial_id": 3, "objective": 0, "value": 2.5, "value_type": "FINITE"}],
+        ),
+        (sql.delete_values, {"tid": 3, "n": 1}),
+        (
+            sql.insert_report,
+            {
+                "trial_id": 5,
+                "step": 0,
+                "intermediate_value": 0.5,
+                "intermediate_value_type": "FINITE",
+            },
+        ),
+        (rows.trial, {"tid": 2}),
+        (rows.insert_attrs, [{"trial_id": 5, "key": k, "value_json": "1"} for k in "xy"]),
+        (rows.delete_attrs, {"tid": 5, "keys": ["x", "y", "z"]}),
+        (rows.insert_system_attrs, [{"trial_id": 5, "key": "s", "value_json": '"v"'}]),
+        (rows.delete_system_attrs, {"tid": 5, "keys": ["s"]}),
+        (sql.insert_system_attr, {"trial_id": 5, "key": "t", "value_json": "[1]"}),
+        (sql.delete_system_attr, {"tid": 5, "key": "t"}),
+    ]
+    for statement, params in steps:
+        with engines[0].begin() as conn:
+            theirs = conn.execute(statement, params)
+            want = (theirs.all() if theirs.returns_rows else [], theirs.rowcount)
+            if statement is sql.insert_trial:
+                want_id = theirs.inserted_primary_key[0]
+        with sqlite_driver.begin(engines[1]) as conn:
+            ours = conn.execute(statement, params)
+            got = (ours.all(), ours.rowcount)
+            if statement is sql.insert_trial:
+                assert ours.inserted_primary_key[0] == want_id == 5
+        assert [tuple(r) for r in got[0]] == [tuple(r) for r in want[0]], statement
+        assert got[1] == want[1] or not isinstance(params, dict), statement
+    # raised as SQLAlchemy raises it, and rolled back
+    with pytest.raises(sqlalchemy.exc.IntegrityError), sqlite_driver.begin(engines[1]) as conn:
+        conn.execute(sql.insert_system_attr, {"trial_id": 5, "key": "u", "value_json": "1"})
+        conn.execute(sql.insert_system_attr, {"trial_id": 5, "key": "u", "value_json": "2"})
+    dumps = [list(sqlite3.connect(p / "optuna.db").iterdump()) for p in (tmp_path, tmp_path / "b")]
+    assert dumps[0] == dumps[1]  # the same rows, the same values (the failed block rolled back)

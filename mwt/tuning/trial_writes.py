@@ -21,6 +21,7 @@ from optuna.storages import JournalStorage, RDBStorage
 from optuna.storages._cached_storage import _CachedStorage
 from optuna.trial import TrialState
 
+from mwt.tuning.sqlite_driver import begin
 from mwt.tuning.worker_cache import WorkerCachedStorage, fast_paths, rdb_backend
 
 #: (trial id, [(parameter, internal value, distribution)], user attributes,
@@ -245,7 +246,7 @@ def _write_rows(
 
     trials, rows = models.TrialModel, models.TrialParamModel
     sql = _rows_sql()
-    with backend.engine.begin() as conn:
+    with begin(backend.engine) as conn:
         found = conn.execute(sql.trial, {"tid": trial_id}).one_or_none()
         if found is None:
             raise KeyError(f"No trial with trial_id {trial_id} exists.")

@@ -31,6 +31,8 @@ from optuna.storages._cached_storage import (  # what load_study wraps RDBStorag
 )
 from optuna.trial import FrozenTrial, TrialState
 
+from mwt.tuning.sqlite_driver import begin, connect
+
 #: The Optuna releases whose internals the fast paths were tested against
 #: (tests/test_tune_storage.py compares each with Optuna's public calls on real
 #: SQLite and journal storages). Any other release, or ``MWT_OPTUNA_FAST=0``,
@@ -223,7 +225,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             if conn.execute(sql.study_for_update, {"sid": study_id}).first() is None:
                 raise KeyError(models.NOT_FOUND_MSG)
             trial_id = conn.execute(
@@ -310,7 +312,7 @@ class WorkerCachedStorage(_CachedStorage):
         from optuna.storages._rdb import models
 
         sql = _sql()
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
             if state is None:
                 raise KeyError(models.NOT_FOUND_MSG)
@@ -349,7 +351,7 @@ class WorkerCachedStorage(_CachedStorage):
 
         m, sql = models.TrialIntermediateValueModel, _sql()
         stored, kind = m.intermediate_value_to_stored_repr(intermediate_value)
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
             if state is None:
                 raise KeyError(models.NOT_FOUND_MSG)
@@ -417,7 +419,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, v, sql = models.TrialModel, models.TrialValueModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_complete"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             updated = conn.execute(
                 sql.finish,
                 {"tid": trial_id, "p_state": state, "p_when": row._datetime_complete_utc},
@@ -458,7 +460,7 @@ class WorkerCachedStorage(_CachedStorage):
         if beats is None or not hasattr(backend, "engine"):
             return super().record_heartbeat(trial_id)
         sql = _sql()
-        with backend.engine.begin() as conn:
+        with begin(backend.engine) as conn:
             if not conn.execute(sql.beat, {"tid": trial_id}).rowcount:
                 conn.execute(sql.first_beat, {"p_tid": trial_id})
 
@@ -548,7 +550,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             popped = conn.execute(
                 sql.pop, {"tid": trial_id, "p_when": row._datetime_start_utc}
             ).rowcount
@@ -578,7 +580,7 @@ class WorkerCachedStorage(_CachedStorage):
         return True
 
     def _stored_state(self, trial_id: int) -> TrialState | None:
-        with self._backend.engine.connect() as conn:
+        with connect(self._backend.engine) as conn:
             return conn.execute(_sql().state, {"tid": trial_id}).scalar_one_or_none()
 
     def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
@@ -587,7 +589,7 @@ class WorkerCachedStorage(_CachedStorage):
         from optuna.storages._rdb import models
 
         sql = _sql()
-        with self._backend.engine.connect() as conn:
+        with connect(self._backend.engine) as conn:
             if ids:
                 args = {"sid": study_id, "above": above, "ids": sorted(ids)}
                 rows = conn.execute(sql.listing_ids, args).all()
@@ -638,8 +640,8 @@ def _sql() -> Any:
         state=sa.select(t.state).where(t.trial_id == p("tid")),
         started=sa.select(t._datetime_start_utc).where(t.trial_id == p("tid")),
         completed=sa.select(t._datetime_complete_utc).where(t.trial_id == p("tid")),
-        finish=sa.update(t)
-        .where(t.trial_id == p("tid"), t.state.not_in(finished))
+        finish=sa.update(t)  # not finished: "state != ..." each (no IN list to expand)
+        .where(t.trial_id == p("tid"), *(t.state != state for state in finished))
         .values({t.state: p("p_state"), t._datetime_complete_utc: p("p_when")}),
         pop=sa.update(t)
         .where(t.trial_id == p("tid"), t.state == TrialState.WAITING)
@@ -717,7 +719,7 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
     backend = rdb_backend(study._storage)
     if backend is not None and hasattr(backend, "engine") and fast_paths():
         query = _sql().states
-        with backend.engine.connect() as conn:
+        with connect(backend.engine) as conn:
             return {
                 TrialState[s.name]: int(n) for s, n in conn.execute(query, {"sid": study._study_id})
             }

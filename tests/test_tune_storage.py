@@ -632,3 +632,21 @@ def test_the_sqlite_driver_runs_the_prebuilt_statements_as_sqlalchemy_does(tmp_p
         conn.execute(sql.insert_system_attr, {"trial_id": 5, "key": "u", "value_json": "2"})
     dumps = [list(sqlite3.connect(p / "optuna.db").iterdump()) for p in (tmp_path, tmp_path / "b")]
     assert dumps[0] == dumps[1]  # the same rows, the same values (the failed block rolled back)
+
+
+def test_a_mirrored_trial_is_handed_out_as_a_copy(tmp_path):
+    study, storage, _ = _worker_cache(tmp_path)
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    trial = study.ask()
+    with one_transaction(trial, {"tags": ["a", 1], "worker": "w"}):
+        _suggest(trial)
+    trial.report(0.5, 0)
+    got = storage.get_trial(trial._trial_id)  # from the mirror
+    assert got == reference.get_trial(trial._trial_id)
+    got.user_attrs["tags"].append("changed")  # what a caller may change of its copy
+    got.user_attrs["runs"] = 1
+    got.params["a"] = -1.0
+    got.intermediate_values[1] = 2.0
+    got.system_attrs["x"] = {"y": 1}
+    assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
+    assert trial.user_attrs["tags"] == ["a", 1]

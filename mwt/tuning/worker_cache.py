@@ -144,14 +144,14 @@ class WorkerCachedStorage(_CachedStorage):
         with self._lock:
             if trial_id == self._fresh:  # Trial.__init__ right after the insert
                 self._fresh = None
-                return copy.deepcopy(self._cached(trial_id))
+                return _copied(self._cached(trial_id))
             finished = self._get_cached_trial(trial_id)  # Optuna's: cached for good
             if finished is not None:
                 return finished
             if trial_id in self._own:
                 mirror = self._cached(trial_id)
                 if self._stored_state(trial_id) == mirror.state:
-                    return copy.deepcopy(mirror)  # a fresh object, as a read-back is
+                    return _copied(mirror)  # a fresh object, as a read-back is
                 self._own.discard(trial_id)  # changed by another worker: read it
         return super().get_trial(trial_id)
 
@@ -663,6 +663,37 @@ def _sql() -> Any:
         first_beat=sa.insert(beats).values(
             trial_id=p("p_tid"), heartbeat=sa.func.current_timestamp()
         ),
+    )
+
+
+def _copied(t: FrozenTrial) -> FrozenTrial:
+    """A copy of a mirrored trial as independent as ``copy.deepcopy``'s for what
+    changes a trial: new containers (parameters, distributions, attributes,
+    reports, values) and deep copies of the attribute values that are not
+    scalars; the distributions themselves, values that nothing changes (as
+    Optuna's cache shares them between its trials), are not copied. A deep
+    copy of a trial of 7 parameters takes about 80 us (its distributions' pickling
+    protocol); this, a tenth of it."""
+
+    def attrs(d: dict[str, Any]) -> dict[str, Any]:
+        return {
+            k: v if v is None or isinstance(v, (str, int, float)) else copy.deepcopy(v)
+            for k, v in d.items()
+        }
+
+    return FrozenTrial(
+        number=t.number,
+        state=t.state,
+        value=None,
+        values=None if t.values is None else list(t.values),
+        datetime_start=t.datetime_start,
+        datetime_complete=t.datetime_complete,
+        params=dict(t.params),
+        distributions=dict(t.distributions),
+        user_attrs=attrs(t.user_attrs),
+        system_attrs=attrs(t.system_attrs),
+        intermediate_values=dict(t.intermediate_values),
+        trial_id=t._trial_id,
     )
 
 

@@ -650,3 +650,34 @@ def test_a_mirrored_trial_is_handed_out_as_a_copy(tmp_path):
     got.system_attrs["x"] = {"y": 1}
     assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
     assert trial.user_attrs["tags"] == ["a", 1]
+
+
+_ASK_AND_DIE = """
+import os, signal, sys, optuna
+from mwt.tuning.storage import StorageTarget, open_storage
+from mwt.tuning.worker import quiet_optuna
+from mwt.tuning.worker_cache import WorkerCachedStorage
+quiet_optuna()
+target = StorageTarget("sqlite", sys.argv[1], 1, 2, 3)
+study = optuna.load_study(study_name="s", storage=WorkerCachedStorage(open_storage(target)))
+study.ask()
+os.kill(os.getpid(), signal.SIGKILL)  # before any heartbeat of the worker's own
+"""
+
+
+def test_a_worker_killed_right_after_its_ask_leaves_a_trial_that_goes_stale(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from mwt.tuning.storage import fail_stale_trials
+
+    target = StorageTarget("sqlite", f"sqlite:///{tmp_path / 'optuna.db'}", 1, 2, 3)
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    killed = subprocess.run([sys.executable, "-c", _ASK_AND_DIE, target.url], timeout=120)
+    assert killed.returncode == -9
+    assert [t.state for t in study.get_trials()] == [TrialState.RUNNING]
+    time.sleep(3.2)  # the grace period (2 s) after the beat its ask recorded
+    fail_stale_trials(study)  # what the next worker does
+    assert [t.state for t in study.get_trials()] == [TrialState.FAIL, TrialState.WAITING]

@@ -681,3 +681,39 @@ def test_a_worker_killed_right_after_its_ask_leaves_a_trial_that_goes_stale(tmp_
     time.sleep(3.2)  # the grace period (2 s) after the beat its ask recorded
     fail_stale_trials(study)  # what the next worker does
     assert [t.state for t in study.get_trials()] == [TrialState.FAIL, TrialState.WAITING]
+
+
+def test_the_journals_stale_check_counts_a_trials_start_as_a_beat(tmp_path):
+    import time
+
+    from optuna.distributions import FloatDistribution
+
+    from mwt.tuning.storage import HEARTBEAT_ATTR
+
+    target = StorageTarget("journal", str(tmp_path / "journal.log"), 1, 1, 3)  # grace 1 s
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    storage = study._storage
+    # a retried trial starts with the failed one's system attributes: its old beat too
+    old = time.time() - 60
+    study.add_trial(
+        optuna.trial.create_trial(
+            state=TrialState.WAITING,
+            params={"a": 1.0},
+            distributions={"a": FloatDistribution(0.0, 3.0)},
+            system_attrs={HEARTBEAT_ATTR: old, "failed_trial": 0},
+        )
+    )
+    retried = study.ask()  # popped: started now
+    assert storage.get_trial(retried._trial_id).system_attrs[HEARTBEAT_ATTR] == old
+    fresh = study.ask()  # no beat at all
+    assert storage.heartbeat_recorded(retried._trial_id)  # the start counts as one
+    assert storage._get_stale_trial_ids(study._study_id) == []
+    storage.record_heartbeat(fresh._trial_id)
+    time.sleep(1.3)  # the grace period after both starts, and after the beat
+    assert sorted(storage._get_stale_trial_ids(study._study_id)) == [
+        retried._trial_id,
+        fresh._trial_id,
+    ]
+    storage.record_heartbeat(retried._trial_id)
+    assert storage._get_stale_trial_ids(study._study_id) == [fresh._trial_id]

@@ -156,14 +156,21 @@ class HeartbeatJournalStorage(JournalStorage, BaseHeartbeat):
     def record_heartbeat(self, trial_id: int) -> None:
         self.set_trial_system_attr(trial_id, HEARTBEAT_ATTR, time.time())
 
+    def heartbeat_recorded(self, trial_id: int) -> bool:
+        """A running trial's start counts as its first beat (the stale check below), so
+        the worker's first beat is due an interval after it (one append less)."""
+        return True
+
     def _get_stale_trial_ids(self, study_id: int) -> list[int]:
         now = time.time()
         stale = []
         for t in self.get_all_trials(study_id, deepcopy=False, states=(TrialState.RUNNING,)):
-            last = t.system_attrs.get(HEARTBEAT_ATTR)
-            if last is None and t.datetime_start is not None:
-                last = t.datetime_start.timestamp()
-            if last is not None and now - float(last) > self._grace_period:
+            # the later of its last beat and its start: a retried trial starts with the
+            # failed one's system attributes, its old beat among them
+            beats = [] if t.datetime_start is None else [t.datetime_start.timestamp()]
+            if t.system_attrs.get(HEARTBEAT_ATTR) is not None:
+                beats.append(float(t.system_attrs[HEARTBEAT_ATTR]))
+            if beats and now - max(beats) > self._grace_period:
                 stale.append(t._trial_id)
         return stale
 

@@ -198,12 +198,12 @@ def _run_trial(
 ) -> FrozenTrial:
     """Race one trial under its heartbeat and tell its outcome."""
     storage = study._storage  # the storage the study was loaded with
-    # the worker's cache records the first beat with the trial (the ask made or popped it)
-    recorded = isinstance(storage, WorkerCachedStorage) and storage.heartbeat_recorded(
-        trial._trial_id
-    )
+    # the worker's cache records the first beat with the trial (the ask made or popped
+    # it); the journal's stale check counts the trial's start as one
+    recorded = getattr(storage, "heartbeat_recorded", None)
+    first_recorded = recorded is not None and recorded(trial._trial_id)
     value: float | None = None
-    with beat.beating(trial._trial_id, first_recorded=recorded):
+    with beat.beating(trial._trial_id, first_recorded=first_recorded):
         try:
             value = race.objective(trial)
             state = TrialState.COMPLETE

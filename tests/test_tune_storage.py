@@ -5,6 +5,7 @@ with the same checks."""
 from __future__ import annotations
 
 import collections
+import json
 from pathlib import Path
 from typing import Any
 
@@ -184,6 +185,8 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
         trial.set_user_attr("runs", 3)
         set_user_attrs(trial, {"runs": 4, "mean_gap_pct": 1.5})
         storage.set_trial_system_attr(trial._trial_id, "note", {"x": [1, 2]})
+        storage.set_trial_system_attr(trial._trial_id, "tag", 1)
+        storage.set_trial_system_attr(trial._trial_id, "tag", [2, "b"])  # replaced
         trial.report(2.5, 0)
         trial.report(float("inf"), 1)  # stored as a flag, read back as inf
         same(trial)
@@ -195,7 +198,14 @@ def test_the_mirror_of_a_workers_own_trial_is_what_the_database_holds(tmp_path, 
         assert told == reference.get_trial(trial._trial_id)  # completion time and all
         assert told.state == state
         same(trial)
-    assert [t.values for t in reference.get_all_trials(sid)] == [[1.0], [float("inf")], [3.0]]
+    later = study.ask()
+    study.tell(later, 5.0)
+    assert later._trial_id in storage._own  # mirrored until the next listing
+    with pytest.raises(UpdateFinishedTrialError):  # Optuna's check, in the Core write
+        storage.set_trial_system_attr(later._trial_id, "tag", 3)
+    assert storage.get_trial(later._trial_id) == reference.get_trial(later._trial_id)
+    values = [[1.0], [float("inf")], [3.0], [5.0]]
+    assert [t.values for t in reference.get_all_trials(sid)] == values
     # a waiting trial popped by this worker: read once (as Trial reads it), then mirrored
     study.enqueue_trial({"a": 1.0})
     queued = study.ask()
@@ -327,11 +337,16 @@ def test_the_worker_cache_skips_only_the_next_look_for_waiting_trials(tmp_path):
     assert study.ask().suggest_float("a", 0.0, 3.0) == 1.0
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("kind", [*KINDS, "worker_cache"])
 def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind):
     from mwt.tuning.worker import tell
 
-    study = _study(tmp_path, kind)
+    mirrored = kind == "worker_cache"
+    if mirrored:
+        study, _, _ = _worker_cache(tmp_path)
+        kind = "sqlite"  # read back through Optuna's own storage
+    else:
+        study = _study(tmp_path, kind)
     cases = [(TrialState.COMPLETE, 1.5), (TrialState.PRUNED, None), (TrialState.FAIL, None)]
     for state, value in cases:
         trial = study.ask()
@@ -347,6 +362,7 @@ def test_the_workers_tell_stores_and_returns_what_study_tell_does(tmp_path, kind
             assert getattr(told, field) == getattr(stored, field), field
         assert told.datetime_start == stored.datetime_start
         assert stored.datetime_complete is not None and told.datetime_complete is not None
+        assert told == stored or not mirrored  # the mirror: completion time and all
     with pytest.raises(ValueError, match="Cannot tell a COMPLETE trial"):  # Optuna's check
         tell(study, _asked(study, 0), 1.0, TrialState.COMPLETE)
 
@@ -367,10 +383,18 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
     storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
     study = optuna.create_study(study_name="s", storage=storage)
     trial = study.ask()
-    assert storage._get_stale_trial_ids(study._study_id) == []  # no beat yet: never stale
-    storage.record_heartbeat(trial._trial_id)  # the first beat inserts the row
+    assert storage.heartbeat_recorded(trial._trial_id)  # the ask recorded its first beat
     assert storage._get_stale_trial_ids(study._study_id) == []
     beats = models.TrialHeartbeatModel
+    with backend.engine.begin() as conn:  # the worker died right after its ask
+        conn.execute(
+            sqlalchemy.update(beats).values(
+                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+            )
+        )
+    assert storage._get_stale_trial_ids(study._study_id) == [trial._trial_id]
+    storage.record_heartbeat(trial._trial_id)  # a beat updates the row
+    assert storage._get_stale_trial_ids(study._study_id) == []
     with backend.engine.begin() as conn:  # the worker fell silent a minute ago
         conn.execute(
             sqlalchemy.update(beats).values(
@@ -408,3 +432,288 @@ def test_the_fast_paths_are_off_for_an_untested_optuna_and_the_public_calls_stor
     stored = _study(tmp_path, "sqlite", create=False).get_trials()[0]
     assert stored.params == SETTING and stored.user_attrs == {"worker": "w1"}
     assert trial_states(study) == {TrialState.RUNNING: 1}
+
+
+def test_a_popped_trials_first_heartbeat_is_recorded_with_the_pop(tmp_path):
+    import sqlalchemy
+    from optuna.storages._rdb import models
+
+    from mwt.tuning.worker_cache import WorkerCachedStorage
+
+    quiet_optuna()
+    backend = open_storage(_target(tmp_path, "sqlite"))
+    storage = WorkerCachedStorage(backend)  # type: ignore[arg-type]
+    study = optuna.create_study(study_name="s", storage=storage)
+    study.enqueue_trial({"a": 1.0})  # a retried trial is enqueued so: no beat
+    study.get_trials()  # listed (as each ask lists the waiting trials) ...
+    popped = study.ask()  # ... then popped by the conditional update
+    assert popped.suggest_float("a", 0.0, 3.0) == 1.0
+    assert storage.heartbeat_recorded(popped._trial_id)
+    with backend.engine.connect() as conn:
+        rows = conn.execute(sqlalchemy.select(models.TrialHeartbeatModel.trial_id)).all()
+    assert [r.trial_id for r in rows] == [popped._trial_id]
+
+
+def _beats(tmp_path: Path, trial_id: int) -> list[float]:
+    """The heartbeat times of a journal trial recorded so far (read from the file)."""
+    from mwt.tuning.storage import HEARTBEAT_ATTR
+
+    journal = (tmp_path / "journal.log").read_text().splitlines()
+    return [
+        json.loads(line)["system_attr"][HEARTBEAT_ATTR]
+        for line in journal
+        if HEARTBEAT_ATTR in line and json.loads(line)["trial_id"] == trial_id
+    ]
+
+
+def test_one_heartbeat_thread_beats_for_each_trial_while_it_runs_and_not_after(tmp_path):
+    import threading
+    import time
+
+    from mwt.tuning.storage import Heartbeat
+
+    target = StorageTarget("journal", str(tmp_path / "journal.log"), 1, 3, 3)  # beat every 1 s
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    beat = Heartbeat(study._storage)
+    first, second = study.ask(), study.ask()
+    before = threading.active_count()
+    t0 = time.time()
+    with beat.beating(first._trial_id):  # a long trial
+        time.sleep(2.5)
+    ended = time.time()
+    thread = beat._thread
+    beats = _beats(tmp_path, first._trial_id)
+    assert len(beats) == 3 and t0 <= beats[0] < t0 + 0.5  # at once, then every second
+    assert all(0.9 < b - a < 1.5 for a, b in zip(beats, beats[1:], strict=False)), beats
+    assert beats[-1] <= ended
+    with beat.beating(second._trial_id, first_recorded=True):  # next beat in a second
+        time.sleep(1.3)
+    assert beat._thread is thread and threading.active_count() == before + 1  # the same thread
+    time.sleep(1.2)  # both trials ended: no beat for either
+    assert _beats(tmp_path, first._trial_id) == beats
+    assert len(_beats(tmp_path, second._trial_id)) == 1
+    beat.close()
+    assert not thread.is_alive()
+
+
+def test_the_trial_lock_excludes_other_processes(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from mwt.tuning.storage import _file_lock
+
+    path = tmp_path / "sub" / "x.lock"  # its folder is made when missing
+    script = (
+        "import sys, time; from pathlib import Path; from mwt.tuning.storage import _file_lock\n"
+        "print('waiting', flush=True)\n"
+        "with _file_lock(Path(sys.argv[1])): print(time.time(), flush=True)\n"
+    )
+    with _file_lock(path):
+        other = subprocess.Popen(
+            [sys.executable, "-c", script, str(path)], stdout=subprocess.PIPE, text=True
+        )
+        assert other.stdout is not None
+        assert other.stdout.readline() == "waiting\n"
+        time.sleep(0.5)
+        released = time.time()
+    taken = float(other.stdout.readline())
+    assert other.wait(timeout=60) == 0
+    assert taken >= released
+
+
+def test_the_samplers_system_attributes_are_written_with_the_parameters(tmp_path):
+    study, storage, _ = _worker_cache(tmp_path)
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    key = "tpe:relative_params:0"  # the constant liar's, after the 2 startup trials
+    for value in (1.0, 2.0):
+        trial = study.ask()
+        with one_transaction(trial, {"worker": "w"}):
+            _suggest(trial)
+        study.tell(trial, value)
+    trial = study.ask()
+    with one_transaction(trial, {"worker": "w"}):
+        _suggest(trial)
+        assert storage._holding[trial._trial_id].keys() == {key}  # held back ...
+        assert key not in reference.get_trial(trial._trial_id).system_attrs
+    assert key in reference.get_trial(trial._trial_id).system_attrs  # ... written with them
+    assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
+    study.tell(trial, 3.0)
+    failing = study.ask()
+    with pytest.raises(RuntimeError, match="boom"), one_transaction(failing, {"worker": "w"}):
+        failing.suggest_float("a", 0.0, 3.0)
+        raise RuntimeError("boom")
+    stored = reference.get_trial(failing._trial_id)  # what Optuna would have written
+    assert stored.params == {} and stored.user_attrs == {"worker": "w"}
+    assert key in stored.system_attrs
+    assert storage.get_trial(failing._trial_id) == stored
+    assert not storage._holding
+    assert storage.get_all_trials(study._study_id) == reference.get_all_trials(study._study_id)
+
+
+def test_the_sqlite_driver_runs_the_prebuilt_statements_as_sqlalchemy_does(tmp_path):
+    import sqlite3
+    from datetime import datetime
+
+    import sqlalchemy
+
+    from mwt.tuning import sqlite_driver
+    from mwt.tuning.trial_writes import _rows_sql
+    from mwt.tuning.worker_cache import _sql
+
+    study = _study(tmp_path, "sqlite")
+    for value in (1.0, None):
+        trial = study.ask()
+        _suggest(trial)
+        trial.set_user_attr("runs", 3)
+        study.tell(trial, value, state=TrialState.COMPLETE if value else TrialState.PRUNED)
+    study.ask()
+    study.enqueue_trial({"a": 1.0})
+    (tmp_path / "b").mkdir()
+    with sqlite3.connect(tmp_path / "b" / "optuna.db") as copy:  # a copy with its WAL's rows
+        sqlite3.connect(tmp_path / "optuna.db").backup(copy)
+    engines = [open_storage(_target(p, "sqlite")).engine for p in (tmp_path, tmp_path / "b")]
+    sql, rows, when = _sql(), _rows_sql(), datetime(2026, 12, 24, 3, 4, 5, 678901)
+    steps: list[tuple[Any, Any]] = [
+        (sql.states, {"sid": 1}),
+        (sql.study_for_update, {"sid": 1}),
+        (sql.insert_trial, {"p_sid": 1, "p_when": when}),
+        (sql.count_before, {"sid": 1, "tid": 5}),
+        (sql.number, {"tid": 5, "p_number": 4}),
+        (sql.first_beat, {"p_tid": 5}),
+        (sql.beat, {"tid": 5}),
+        (sql.state, {"tid": 3}),
+        (sql.started, {"tid": 1}),
+        (sql.listing, {"sid": 1, "above": 1}),
+        (sql.listing_ids, {"sid": 1, "above": 3, "ids": [1, 3]}),
+        (sql.pop, {"tid": 4, "p_when": when}),
+        (sql.pop, {"tid": 4, "p_when": when}),  # not waiting any more: no row
+        (sql.finish, {"tid": 3, "p_state": TrialState.FAIL, "p_when": when}),
+        (sql.finish, {"tid": 1, "p_state": TrialState.FAIL, "p_when": when}),  # finished
+        (
+            sql.insert_values,
+            [{"trial_id": 3, "objective": 0, "value": 2.5, "value_type": "FINITE"}],
+        ),
+        (sql.delete_values, {"tid": 3, "n": 1}),
+        (
+            sql.insert_report,
+            {
+                "trial_id": 5,
+                "step": 0,
+                "intermediate_value": 0.5,
+                "intermediate_value_type": "FINITE",
+            },
+        ),
+        (rows.trial, {"tid": 2}),
+        (rows.insert_attrs, [{"trial_id": 5, "key": k, "value_json": "1"} for k in "xy"]),
+        (rows.delete_attrs, {"tid": 5, "keys": ["x", "y", "z"]}),
+        (rows.insert_system_attrs, [{"trial_id": 5, "key": "s", "value_json": '"v"'}]),
+        (rows.delete_system_attrs, {"tid": 5, "keys": ["s"]}),
+        (sql.insert_system_attr, {"trial_id": 5, "key": "t", "value_json": "[1]"}),
+        (sql.delete_system_attr, {"tid": 5, "key": "t"}),
+    ]
+    for statement, params in steps:
+        with engines[0].begin() as conn:
+            theirs = conn.execute(statement, params)
+            want = (theirs.all() if theirs.returns_rows else [], theirs.rowcount)
+            if statement is sql.insert_trial:
+                want_id = theirs.inserted_primary_key[0]
+        with sqlite_driver.begin(engines[1]) as conn:
+            ours = conn.execute(statement, params)
+            got = (ours.all(), ours.rowcount)
+            if statement is sql.insert_trial:
+                assert ours.inserted_primary_key[0] == want_id == 5
+        assert [tuple(r) for r in got[0]] == [tuple(r) for r in want[0]], statement
+        assert got[1] == want[1] or not isinstance(params, dict), statement
+    # raised as SQLAlchemy raises it, and rolled back
+    with pytest.raises(sqlalchemy.exc.IntegrityError), sqlite_driver.begin(engines[1]) as conn:
+        conn.execute(sql.insert_system_attr, {"trial_id": 5, "key": "u", "value_json": "1"})
+        conn.execute(sql.insert_system_attr, {"trial_id": 5, "key": "u", "value_json": "2"})
+    dumps = [list(sqlite3.connect(p / "optuna.db").iterdump()) for p in (tmp_path, tmp_path / "b")]
+    assert dumps[0] == dumps[1]  # the same rows, the same values (the failed block rolled back)
+
+
+def test_a_mirrored_trial_is_handed_out_as_a_copy(tmp_path):
+    study, storage, _ = _worker_cache(tmp_path)
+    reference = open_storage(_target(tmp_path, "sqlite"))
+    trial = study.ask()
+    with one_transaction(trial, {"tags": ["a", 1], "worker": "w"}):
+        _suggest(trial)
+    trial.report(0.5, 0)
+    got = storage.get_trial(trial._trial_id)  # from the mirror
+    assert got == reference.get_trial(trial._trial_id)
+    got.user_attrs["tags"].append("changed")  # what a caller may change of its copy
+    got.user_attrs["runs"] = 1
+    got.params["a"] = -1.0
+    got.intermediate_values[1] = 2.0
+    got.system_attrs["x"] = {"y": 1}
+    assert storage.get_trial(trial._trial_id) == reference.get_trial(trial._trial_id)
+    assert trial.user_attrs["tags"] == ["a", 1]
+
+
+_ASK_AND_DIE = """
+import os, signal, sys, optuna
+from mwt.tuning.storage import StorageTarget, open_storage
+from mwt.tuning.worker import quiet_optuna
+from mwt.tuning.worker_cache import WorkerCachedStorage
+quiet_optuna()
+target = StorageTarget("sqlite", sys.argv[1], 1, 2, 3)
+study = optuna.load_study(study_name="s", storage=WorkerCachedStorage(open_storage(target)))
+study.ask()
+os.kill(os.getpid(), signal.SIGKILL)  # before any heartbeat of the worker's own
+"""
+
+
+def test_a_worker_killed_right_after_its_ask_leaves_a_trial_that_goes_stale(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from mwt.tuning.storage import fail_stale_trials
+
+    target = StorageTarget("sqlite", f"sqlite:///{tmp_path / 'optuna.db'}", 1, 2, 3)
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    killed = subprocess.run([sys.executable, "-c", _ASK_AND_DIE, target.url], timeout=120)
+    assert killed.returncode == -9
+    assert [t.state for t in study.get_trials()] == [TrialState.RUNNING]
+    time.sleep(3.2)  # the grace period (2 s) after the beat its ask recorded
+    fail_stale_trials(study)  # what the next worker does
+    assert [t.state for t in study.get_trials()] == [TrialState.FAIL, TrialState.WAITING]
+
+
+def test_the_journals_stale_check_counts_a_trials_start_as_a_beat(tmp_path):
+    import time
+
+    from optuna.distributions import FloatDistribution
+
+    from mwt.tuning.storage import HEARTBEAT_ATTR
+
+    target = StorageTarget("journal", str(tmp_path / "journal.log"), 1, 1, 3)  # grace 1 s
+    quiet_optuna()
+    study = optuna.create_study(study_name="s", storage=open_storage(target))
+    storage = study._storage
+    # a retried trial starts with the failed one's system attributes: its old beat too
+    old = time.time() - 60
+    study.add_trial(
+        optuna.trial.create_trial(
+            state=TrialState.WAITING,
+            params={"a": 1.0},
+            distributions={"a": FloatDistribution(0.0, 3.0)},
+            system_attrs={HEARTBEAT_ATTR: old, "failed_trial": 0},
+        )
+    )
+    retried = study.ask()  # popped: started now
+    assert storage.get_trial(retried._trial_id).system_attrs[HEARTBEAT_ATTR] == old
+    fresh = study.ask()  # no beat at all
+    assert storage.heartbeat_recorded(retried._trial_id)  # the start counts as one
+    assert storage._get_stale_trial_ids(study._study_id) == []
+    storage.record_heartbeat(fresh._trial_id)
+    time.sleep(1.3)  # the grace period after both starts, and after the beat
+    assert sorted(storage._get_stale_trial_ids(study._study_id)) == [
+        retried._trial_id,
+        fresh._trial_id,
+    ]
+    storage.record_heartbeat(retried._trial_id)
+    assert storage._get_stale_trial_ids(study._study_id) == [fresh._trial_id]

@@ -18,6 +18,7 @@ with the resolved config (JSON) on stdin.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -38,7 +39,7 @@ from mwt.solvers.cache import instance_cache
 from mwt.tuning.racing import Race, TrialError
 from mwt.tuning.samplers import make_pruner, make_sampler
 from mwt.tuning.setup import TuneSetup
-from mwt.tuning.storage import TrialLock, fail_stale_trials, heartbeat, open_storage
+from mwt.tuning.storage import Heartbeat, TrialLock, fail_stale_trials, open_storage
 from mwt.tuning.worker_cache import WorkerCachedStorage, fast_paths, trial_states
 
 log = logging.getLogger(__name__)
@@ -145,8 +146,12 @@ def run_worker(
     stale_every = float(setup.storage.heartbeat_interval)
     stale_looked = -math.inf
     # Every trial cycles over all training instances: keep all their precomputations
-    # (else each run of a short budget would rebuild its instance).
-    with instance_cache([setup.solver.name], setup.cache_size):
+    # (else each run of a short budget would rebuild its instance). One heartbeat
+    # thread beats for whichever trial the worker runs.
+    with (
+        instance_cache([setup.solver.name], setup.cache_size),
+        contextlib.closing(Heartbeat(study._storage)) as beat,
+    ):
         while True:
             with lock.held():
                 c = counts(study)
@@ -167,7 +172,7 @@ def run_worker(
                     on_trial(study, None)
                 time.sleep(poll)  # others' trials run; one may die and come back as a retry
                 continue
-            frozen = _run_trial(study, trial, race)
+            frozen = _run_trial(study, trial, race, beat)
             report.trials += 1
             if frozen.state == TrialState.FAIL:
                 report.failed += 1
@@ -188,11 +193,17 @@ def run_worker(
     return report
 
 
-def _run_trial(study: optuna.Study, trial: optuna.Trial, race: Race) -> FrozenTrial:
+def _run_trial(
+    study: optuna.Study, trial: optuna.Trial, race: Race, beat: Heartbeat
+) -> FrozenTrial:
     """Race one trial under its heartbeat and tell its outcome."""
     storage = study._storage  # the storage the study was loaded with
+    # the worker's cache records the first beat with the trial (the ask made or popped
+    # it); the journal's stale check counts the trial's start as one
+    recorded = getattr(storage, "heartbeat_recorded", None)
+    first_recorded = recorded is not None and recorded(trial._trial_id)
     value: float | None = None
-    with heartbeat(storage, trial._trial_id):
+    with beat.beating(trial._trial_id, first_recorded=first_recorded):
         try:
             value = race.objective(trial)
             state = TrialState.COMPLETE
@@ -213,23 +224,26 @@ def tell(
     """``study.tell(trial, value, state=state)``, without its read-back of the trial.
 
     ``Study.tell`` checks and stores the outcome (Optuna's ``_tell_with_warning``),
-    then reads the whole trial back from the storage to return it. On an RDB
-    storage the worker's cache mirrors its own trials (:class:`WorkerCachedStorage`):
-    both reads are answered from the mirror and this is ``Study.tell``. On
-    the others this returns the trial as this worker knows it instead: its
-    number, parameters, attributes and reports, and the state and values told
-    (the completion time is this process's clock). The worker only logs it and
-    shows it in the progress bar.
+    then reads the whole trial back from the storage and returns a deep copy.
+    On an RDB storage the worker's cache mirrors its own trials
+    (:class:`WorkerCachedStorage`): both reads are answered from the mirror,
+    and this returns the storage's finished trial itself (Optuna's cache keeps
+    it for good), not a copy. On the others this returns the trial as this
+    worker knows it instead: its number, parameters, attributes and reports,
+    and the state and values told (the completion time is this process's
+    clock). The worker only reads it (its log and the progress bar).
     """
     try:
         from optuna.study._tell import _tell_with_warning
     except ImportError:  # another Optuna: its public call
         return study.tell(trial, value, state=state)
-    if not fast_paths() or isinstance(study._storage, WorkerCachedStorage):
+    if not fast_paths():
         return study.tell(trial, value, state=state)
     told, values, _ = _tell_with_warning(
         study=study, trial=trial, value_or_values=value, state=state
     )
+    if isinstance(study._storage, WorkerCachedStorage):
+        return study._storage.get_trial(trial._trial_id)  # what Study.tell deep-copies
     known = trial._cached_frozen_trial
     return FrozenTrial(
         number=trial.number,

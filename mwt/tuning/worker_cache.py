@@ -31,6 +31,8 @@ from optuna.storages._cached_storage import (  # what load_study wraps RDBStorag
 )
 from optuna.trial import FrozenTrial, TrialState
 
+from mwt.tuning.sqlite_driver import begin, connect
+
 #: The Optuna releases whose internals the fast paths were tested against
 #: (tests/test_tune_storage.py compares each with Optuna's public calls on real
 #: SQLite and journal storages). Any other release, or ``MWT_OPTUNA_FAST=0``,
@@ -98,6 +100,11 @@ class WorkerCachedStorage(_CachedStorage):
         self._own: set[int] = set()
         #: ids of the waiting trials cached as read from the database
         self._read_waiting: set[int] = set()
+        #: the system attributes held back by holding_system_attrs, by trial id
+        self._holding: dict[int, dict[str, Any]] = {}
+        #: ids of the trials whose first heartbeat this storage recorded as it made or
+        #: popped them
+        self._beaten: set[int] = set()
         self._mirrors = _mirrorable(backend)
 
     def none_waiting(self) -> None:
@@ -108,6 +115,16 @@ class WorkerCachedStorage(_CachedStorage):
         Only lock holders make waiting trials during a study (the stale-trial
         retries); one enqueued by hand meanwhile waits for the next ask."""
         self._none_waiting = True
+
+    def heartbeat_recorded(self, trial_id: int) -> bool:
+        """Whether the trial's first heartbeat was recorded in the transaction that made
+        or popped it (the worker's next beat is then due an interval later).
+
+        Optuna's stale check passes over a running trial without a heartbeat, so
+        a worker killed between its ask and a first beat of its own would leave
+        a trial that runs for ever; recorded with the trial, it cannot."""
+        with self._lock:
+            return trial_id in self._beaten
 
     # -- reads ----------------------------------------------------------------------
 
@@ -127,14 +144,14 @@ class WorkerCachedStorage(_CachedStorage):
         with self._lock:
             if trial_id == self._fresh:  # Trial.__init__ right after the insert
                 self._fresh = None
-                return copy.deepcopy(self._cached(trial_id))
+                return _copied(self._cached(trial_id))
             finished = self._get_cached_trial(trial_id)  # Optuna's: cached for good
             if finished is not None:
                 return finished
             if trial_id in self._own:
                 mirror = self._cached(trial_id)
                 if self._stored_state(trial_id) == mirror.state:
-                    return copy.deepcopy(mirror)  # a fresh object, as a read-back is
+                    return _copied(mirror)  # a fresh object, as a read-back is
                 self._own.discard(trial_id)  # changed by another worker: read it
         return super().get_trial(trial_id)
 
@@ -190,6 +207,7 @@ class WorkerCachedStorage(_CachedStorage):
             if trial is not None:
                 self._studies.setdefault(study_id, _StudyInfo())
                 self._add_trials_to_cache(study_id, [trial])
+                self._beaten.add(trial_id)
             self._fresh = trial_id  # Trial.__init__ reads it next
             self._own.add(trial_id)  # cached as inserted: running, nothing else
         return trial_id
@@ -197,7 +215,8 @@ class WorkerCachedStorage(_CachedStorage):
     def _insert_trial(self, study_id: int) -> FrozenTrial:
         """The rows of ``RDBStorage.create_new_trial`` without a template, with SQLAlchemy
         Core: the study row locked (where the database can), the trial inserted
-        running, then numbered by the study's trials before it, in one transaction."""
+        running, then numbered by the study's trials before it, and its first
+        heartbeat (``RDBStorage.record_heartbeat``'s row), in one transaction."""
         import types
         from datetime import datetime
 
@@ -206,7 +225,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             if conn.execute(sql.study_for_update, {"sid": study_id}).first() is None:
                 raise KeyError(models.NOT_FOUND_MSG)
             trial_id = conn.execute(
@@ -214,6 +233,7 @@ class WorkerCachedStorage(_CachedStorage):
             ).inserted_primary_key[0]
             number = conn.execute(sql.count_before, {"sid": study_id, "tid": trial_id}).scalar_one()
             conn.execute(sql.number, {"tid": trial_id, "p_number": number})
+            conn.execute(sql.first_beat, {"p_tid": trial_id})  # a new trial has no beat row
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
                 row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         return FrozenTrial(
@@ -249,11 +269,60 @@ class WorkerCachedStorage(_CachedStorage):
         with self._lock:
             self._mirror_rows(trial_id, [], {key: value})
 
+    @contextlib.contextmanager
+    def holding_system_attrs(self, trial_id: int) -> Iterator[dict[str, Any]]:
+        """Hold back this process's writes of the trial's system attributes during the
+        block, into the dict it yields (:func:`one_transaction` writes them with the
+        trial's parameters); the trial's, if it is this worker's own, else nothing
+        is held."""
+        held: dict[str, Any] = {}
+        with self._lock:
+            if trial_id in self._own and self._mirrors and trial_id not in self._holding:
+                self._holding[trial_id] = held
+        try:
+            yield held
+        finally:
+            with self._lock:
+                if self._holding.get(trial_id) is held:
+                    del self._holding[trial_id]
+
     def set_trial_system_attr(self, trial_id: int, key: str, value: Any) -> None:
+        with self._lock:
+            held = self._holding.get(trial_id)
+            if held is not None:  # written with the trial's parameters
+                held[key] = value
+                return
+            own = trial_id in self._own and self._mirrors
+            fresh = own and key not in self._cached(trial_id).system_attrs
         with self._mirror_on_success(trial_id):
-            super().set_trial_system_attr(trial_id, key, value)
+            if own:  # the constant liar's relative parameters: each trial after the startup
+                self._write_system_attr(trial_id, key, value, fresh)
+            else:
+                super().set_trial_system_attr(trial_id, key, value)
         with self._lock:
             self._change(trial_id, lambda t: t.system_attrs.update({key: _as_read(value)}))
+
+    def _write_system_attr(self, trial_id: int, key: str, value: Any, fresh: bool) -> None:
+        """The row of ``RDBStorage.set_trial_system_attr`` with its check (the trial exists
+        and is updatable), in one transaction of 2-3 prebuilt statements (Optuna's
+        ORM session and upsert statement, built per call, take about 3 ms);
+        ``fresh``: the trial has no row of ``key`` (the mirror knows)."""
+        import json
+
+        from optuna.storages._rdb import models
+
+        sql = _sql()
+        with begin(self._backend.engine) as conn:
+            state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
+            if state is None:
+                raise KeyError(models.NOT_FOUND_MSG)
+            self._backend.check_trial_is_updatable(trial_id, state)
+            if not fresh:
+                conn.execute(sql.delete_system_attr, {"tid": trial_id, "key": key})
+            conn.execute(
+                sql.insert_system_attr,
+                {"trial_id": trial_id, "key": key, "value_json": json.dumps(value)},
+            )
 
     def set_trial_intermediate_value(
         self, trial_id: int, step: int, intermediate_value: float
@@ -282,7 +351,7 @@ class WorkerCachedStorage(_CachedStorage):
 
         m, sql = models.TrialIntermediateValueModel, _sql()
         stored, kind = m.intermediate_value_to_stored_repr(intermediate_value)
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             state = conn.execute(sql.state, {"tid": trial_id}).scalar_one_or_none()
             if state is None:
                 raise KeyError(models.NOT_FOUND_MSG)
@@ -350,7 +419,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, v, sql = models.TrialModel, models.TrialValueModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_complete"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             updated = conn.execute(
                 sql.finish,
                 {"tid": trial_id, "p_state": state, "p_when": row._datetime_complete_utc},
@@ -391,7 +460,7 @@ class WorkerCachedStorage(_CachedStorage):
         if beats is None or not hasattr(backend, "engine"):
             return super().record_heartbeat(trial_id)
         sql = _sql()
-        with backend.engine.begin() as conn:
+        with begin(backend.engine) as conn:
             if not conn.execute(sql.beat, {"tid": trial_id}).rowcount:
                 conn.execute(sql.first_beat, {"p_tid": trial_id})
 
@@ -427,9 +496,13 @@ class WorkerCachedStorage(_CachedStorage):
         self._studies[study_id].trials[number] = copied
 
     def _mirror_rows(
-        self, trial_id: int, params: list[tuple[str, float, Any]], attrs: dict[str, Any]
+        self,
+        trial_id: int,
+        params: list[tuple[str, float, Any]],
+        attrs: dict[str, Any],
+        system: dict[str, Any] | None = None,
     ) -> None:
-        """Mirror parameters (internal values) and user attributes just written."""
+        """Mirror parameters (internal values), user and system attributes just written."""
         from optuna.distributions import distribution_to_json, json_to_distribution
 
         def write(t: FrozenTrial) -> None:
@@ -439,6 +512,8 @@ class WorkerCachedStorage(_CachedStorage):
                 t.params[name] = stored.to_external_repr(float(value))
             for k, v in attrs.items():
                 t.user_attrs[k] = _as_read(v)
+            for k, v in (system or {}).items():
+                t.system_attrs[k] = _as_read(v)
 
         self._change(trial_id, write)
 
@@ -465,7 +540,8 @@ class WorkerCachedStorage(_CachedStorage):
         """``RDBStorage.set_trial_state_values(trial_id, RUNNING)`` of a waiting trial,
         as one conditional update (running from now if it is still waiting; False
         if another worker took it; Optuna's ``UpdateFinishedTrialError`` if it is
-        finished); the popped trial is then mirrored from the cached waiting one."""
+        finished), with the trial's first heartbeat; the popped trial is then
+        mirrored from the cached waiting one."""
         import types
         from datetime import datetime
 
@@ -474,7 +550,7 @@ class WorkerCachedStorage(_CachedStorage):
         t, sql = models.TrialModel, _sql()
         row = types.SimpleNamespace()
         vars(t)["datetime_start"].fset(row, datetime.now())  # the model's UTC conversion
-        with self._backend.engine.begin() as conn:
+        with begin(self._backend.engine) as conn:
             popped = conn.execute(
                 sql.pop, {"tid": trial_id, "p_when": row._datetime_start_utc}
             ).rowcount
@@ -484,10 +560,13 @@ class WorkerCachedStorage(_CachedStorage):
                     raise KeyError(models.NOT_FOUND_MSG)
                 self._backend.check_trial_is_updatable(trial_id, found)
                 return False  # running: another worker popped it
+            if not conn.execute(sql.beat, {"tid": trial_id}).rowcount:  # its first beat
+                conn.execute(sql.first_beat, {"p_tid": trial_id})
             if self._backend.engine.name != "sqlite":  # as kept (MySQL: whole seconds)
                 row._datetime_start_utc = conn.execute(sql.started, {"tid": trial_id}).scalar_one()
         started = vars(t)["datetime_start"].fget(row)
         with self._lock:
+            self._beaten.add(trial_id)
             if trial_id in self._read_waiting:  # the cached trial is the waiting one
                 self._read_waiting.discard(trial_id)
                 self._own.add(trial_id)
@@ -501,7 +580,7 @@ class WorkerCachedStorage(_CachedStorage):
         return True
 
     def _stored_state(self, trial_id: int) -> TrialState | None:
-        with self._backend.engine.connect() as conn:
+        with connect(self._backend.engine) as conn:
             return conn.execute(_sql().state, {"tid": trial_id}).scalar_one_or_none()
 
     def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
@@ -510,7 +589,7 @@ class WorkerCachedStorage(_CachedStorage):
         from optuna.storages._rdb import models
 
         sql = _sql()
-        with self._backend.engine.connect() as conn:
+        with connect(self._backend.engine) as conn:
             if ids:
                 args = {"sid": study_id, "above": above, "ids": sorted(ids)}
                 rows = conn.execute(sql.listing_ids, args).all()
@@ -542,7 +621,7 @@ def _sql() -> Any:
             .where(s.study_id == p("sid"))
         )
 
-    v, beats = m.TrialValueModel, m.TrialHeartbeatModel
+    v, beats, system = m.TrialValueModel, m.TrialHeartbeatModel, m.TrialSystemAttributeModel
     return types.SimpleNamespace(
         states=sa.select(t.state, sa.func.count()).where(t.study_id == p("sid")).group_by(t.state),
         study_for_update=sa.select(s.study_id).where(s.study_id == p("sid")).with_for_update(),
@@ -561,8 +640,8 @@ def _sql() -> Any:
         state=sa.select(t.state).where(t.trial_id == p("tid")),
         started=sa.select(t._datetime_start_utc).where(t.trial_id == p("tid")),
         completed=sa.select(t._datetime_complete_utc).where(t.trial_id == p("tid")),
-        finish=sa.update(t)
-        .where(t.trial_id == p("tid"), t.state.not_in(finished))
+        finish=sa.update(t)  # not finished: "state != ..." each (no IN list to expand)
+        .where(t.trial_id == p("tid"), *(t.state != state for state in finished))
         .values({t.state: p("p_state"), t._datetime_complete_utc: p("p_when")}),
         pop=sa.update(t)
         .where(t.trial_id == p("tid"), t.state == TrialState.WAITING)
@@ -570,6 +649,10 @@ def _sql() -> Any:
         delete_values=sa.delete(v).where(v.trial_id == p("tid"), v.objective < p("n")),
         insert_values=sa.insert(v),
         insert_report=sa.insert(m.TrialIntermediateValueModel),
+        delete_system_attr=sa.delete(system).where(
+            system.trial_id == p("tid"), system.key == p("key")
+        ),
+        insert_system_attr=sa.insert(system),
         listing=listing(t.trial_id > p("above")),
         listing_ids=listing(
             sa.or_(t.trial_id.in_(p("ids", expanding=True)), t.trial_id > p("above"))
@@ -580,6 +663,37 @@ def _sql() -> Any:
         first_beat=sa.insert(beats).values(
             trial_id=p("p_tid"), heartbeat=sa.func.current_timestamp()
         ),
+    )
+
+
+def _copied(t: FrozenTrial) -> FrozenTrial:
+    """A copy of a mirrored trial as independent as ``copy.deepcopy``'s for what
+    changes a trial: new containers (parameters, distributions, attributes,
+    reports, values) and deep copies of the attribute values that are not
+    scalars; the distributions themselves, values that nothing changes (as
+    Optuna's cache shares them between its trials), are not copied. A deep
+    copy of a trial of 7 parameters takes about 80 us (its distributions' pickling
+    protocol); this, a tenth of it."""
+
+    def attrs(d: dict[str, Any]) -> dict[str, Any]:
+        return {
+            k: v if v is None or isinstance(v, (str, int, float)) else copy.deepcopy(v)
+            for k, v in d.items()
+        }
+
+    return FrozenTrial(
+        number=t.number,
+        state=t.state,
+        value=None,
+        values=None if t.values is None else list(t.values),
+        datetime_start=t.datetime_start,
+        datetime_complete=t.datetime_complete,
+        params=dict(t.params),
+        distributions=dict(t.distributions),
+        user_attrs=attrs(t.user_attrs),
+        system_attrs=attrs(t.system_attrs),
+        intermediate_values=dict(t.intermediate_values),
+        trial_id=t._trial_id,
     )
 
 
@@ -601,7 +715,10 @@ def _mirrorable(backend: Any) -> bool:
         and hasattr(backend, "_get_trials")
         and hasattr(models, "NOT_FOUND_MSG")
         and hasattr(models, "TrialHeartbeatModel")
-        and all(hasattr(models, m) for m in ("TrialModel", "StudyModel", "TrialValueModel"))
+        and all(
+            hasattr(models, m)
+            for m in ("TrialModel", "StudyModel", "TrialValueModel", "TrialSystemAttributeModel")
+        )
         and hasattr(models.TrialIntermediateValueModel, "stored_repr_to_intermediate_value")
         and all(hasattr(models.TrialModel, f"_datetime_{w}_utc") for w in ("start", "complete"))
         and all(
@@ -633,7 +750,7 @@ def trial_states(study: optuna.Study) -> dict[TrialState, int]:
     backend = rdb_backend(study._storage)
     if backend is not None and hasattr(backend, "engine") and fast_paths():
         query = _sql().states
-        with backend.engine.connect() as conn:
+        with connect(backend.engine) as conn:
             return {
                 TrialState[s.name]: int(n) for s, n in conn.execute(query, {"sid": study._study_id})
             }

@@ -128,7 +128,7 @@ def test_report_files_figures_and_html(study: tuple[Path, Path]) -> None:
         with Image.open(png) as im:
             w, h = im.size
             assert w > 300 and h > 150, stem
-            assert len(set(im.convert("L").getdata())) > 10, f"{stem} looks blank"
+            assert len(np.unique(np.asarray(im.convert("L")))) > 10, f"{stem} looks blank"
         assert svg.read_text().lstrip().startswith("<?xml") and svg.stat().st_size > 5000
     with Image.open(folder / "figures" / "boxplot.png") as im:
         assert im.size[0] > im.size[1]  # three panels side by side

@@ -717,3 +717,40 @@ def test_the_journals_stale_check_counts_a_trials_start_as_a_beat(tmp_path):
     ]
     storage.record_heartbeat(retried._trial_id)
     assert storage._get_stale_trial_ids(study._study_id) == [fresh._trial_id]
+
+
+def test_the_worker_caches_full_read_is_optunas(tmp_path):
+    """The Core read of trials in full (other workers' changed trials) gives what
+    ``RDBStorage._get_trials`` gives, for trials of every state and every kind of row."""
+    study, storage, backend = _worker_cache(tmp_path)
+    sid = study._study_id
+    for number, state in enumerate(
+        [TrialState.COMPLETE, TrialState.PRUNED, TrialState.FAIL, TrialState.COMPLETE]
+    ):
+        trial = study.ask()
+        _suggest(trial)
+        trial.suggest_categorical("c", [None, 1, 2.5, "x", True])
+        trial.suggest_float("s", 0.0, 1.0, step=0.25)
+        trial.set_user_attr("tags", ["a", {"b": 1}])
+        trial.set_user_attr("gap", 1.5 + number)
+        storage.set_trial_system_attr(trial._trial_id, "note", {"x": [1, 2]})
+        for step, value in enumerate([2.5, float("inf"), float("-inf"), float("nan"), 0.5]):
+            trial.report(value, step)
+        value = [1.0, None, None, float("inf")][number]
+        study.tell(trial, value, state=state)
+    study.enqueue_trial({"a": 1.0}, user_attrs={"q": 1})
+    study.ask()  # left running, with no parameter
+    ids = {t._trial_id for t in backend.get_all_trials(sid)}
+    for want, above in ((ids, -1), ({min(ids)}, max(ids) - 2), (set(), max(ids) - 1)):
+        mine = storage._full_trials(sid, want, above)
+        theirs = backend._get_trials(sid, None, want, above)
+        assert [t._trial_id for t in mine] == [t._trial_id for t in theirs]
+        assert mine  # (each case reads some)
+        for a, b in zip(mine, theirs, strict=True):
+            # repr: a NaN report equals itself (and the other NaN) only so
+            assert repr(a.intermediate_values) == repr(b.intermediate_values)
+            assert repr(b.intermediate_values).count("nan") == (b.number < 4)
+            a.intermediate_values, b.intermediate_values = {}, {}
+            assert a == b
+            assert list(a.params) == list(b.params)  # in the parameters' order
+            assert a.datetime_start == b.datetime_start and a.datetime_start is not None

@@ -170,7 +170,10 @@ class WorkerCachedStorage(_CachedStorage):
             need = {i for i, state in rows.items() if not self._current(i, state)}
             read: list[FrozenTrial] = []
             if need:  # the ids asked for, and trials created since the light query
-                for t in self._backend._get_trials(study_id, None, need, max(need)):
+                # (above the largest id it saw, not above the largest needed: the
+                # current trials between them, e.g. enqueued ones still waiting, are
+                # not read again in full each time another worker pops or ends one)
+                for t in self._full_trials(study_id, need, max(rows)):
                     if t._trial_id in self._own and self._cached(t._trial_id).state == t.state:
                         continue  # created since by this worker: the mirror is newer
                     self._own.discard(t._trial_id)
@@ -583,6 +586,74 @@ class WorkerCachedStorage(_CachedStorage):
         with connect(self._backend.engine) as conn:
             return conn.execute(_sql().state, {"tid": trial_id}).scalar_one_or_none()
 
+    def _full_trials(self, study_id: int, ids: set[int], above: int) -> list[FrozenTrial]:
+        """``RDBStorage._get_trials(study_id, None, ids, above)``: the study's trials with
+        an id in ``ids`` or above ``above``, in full, by id; with the Core statements
+        of :func:`_sql`, in one read transaction. Optuna's ORM read (a query per
+        table through ``selectinload``, a model object per row) takes about 9 ms
+        of CPU for three or four trials right after a solver run: with two workers,
+        one such read per trial, for the other worker's trials that changed."""
+        import json
+        import types
+
+        from optuna import distributions
+        from optuna.storages._rdb import models as m
+
+        sql = _sql()
+        with connect(self._backend.engine) as conn:
+            head = conn.execute(
+                sql.full_trials, {"sid": study_id, "ids": sorted(ids), "above": above}
+            ).all()
+            found = [int(row[0]) for row in head]
+            tables = {}
+            if found:
+                for name in ("full_params", "full_values", "full_user", "full_system", "full_iv"):
+                    tables[name] = conn.execute(getattr(sql, name), {"ids": found}).all()
+        by: dict[str, dict[int, list[Any]]] = {}
+        for name, rows in tables.items():
+            per = by[name] = {}
+            for row in rows:
+                per.setdefault(int(row[0]), []).append(row)
+        out = []
+        for trial_id, number, state, start, complete in head:
+            trial_id = int(trial_id)
+            stored = by.get("full_values", {}).get(trial_id)
+            values: list[float] | None = None
+            if stored:
+                values = [0.0] * len(stored)
+                for _, objective, value, value_type in stored:
+                    values[objective] = m.TrialValueModel.stored_repr_to_value(value, value_type)
+            params = sorted(by.get("full_params", {}).get(trial_id, []), key=lambda r: r[1])
+            dists = {r[2]: distributions.json_to_distribution(r[4]) for r in params}
+            row = types.SimpleNamespace(_datetime_start_utc=start, _datetime_complete_utc=complete)
+            model = vars(m.TrialModel)
+            out.append(
+                FrozenTrial(
+                    number=number,
+                    state=TrialState[state.name],
+                    value=None,
+                    values=values,
+                    datetime_start=model["datetime_start"].fget(row),
+                    datetime_complete=model["datetime_complete"].fget(row),
+                    params={r[2]: dists[r[2]].to_external_repr(r[3]) for r in params},
+                    distributions=dists,
+                    user_attrs={
+                        r[1]: json.loads(r[2]) for r in by.get("full_user", {}).get(trial_id, [])
+                    },
+                    system_attrs={
+                        r[1]: json.loads(r[2]) for r in by.get("full_system", {}).get(trial_id, [])
+                    },
+                    intermediate_values={
+                        r[1]: m.TrialIntermediateValueModel.stored_repr_to_intermediate_value(
+                            r[2], r[3]
+                        )
+                        for r in by.get("full_iv", {}).get(trial_id, [])
+                    },
+                    trial_id=trial_id,
+                )
+            )
+        return out
+
     def _stored_states(self, study_id: int, ids: set[int], above: int) -> dict[int, TrialState]:
         """The states of the study's trials with an id in ``ids`` or above ``above``
         (Optuna's condition for re-reading), in one query (KeyError: no such study)."""
@@ -657,12 +728,43 @@ def _sql() -> Any:
         listing_ids=listing(
             sa.or_(t.trial_id.in_(p("ids", expanding=True)), t.trial_id > p("above"))
         ),
+        # RDBStorage._get_trials' read, table by table (by primary key, as selectinload)
+        full_trials=sa.select(
+            t.trial_id, t.number, t.state, t._datetime_start_utc, t._datetime_complete_utc
+        )
+        .where(
+            t.study_id == p("sid"),
+            sa.or_(t.trial_id.in_(p("ids", expanding=True)), t.trial_id > p("above")),
+        )
+        .order_by(t.trial_id),
+        full_params=_rows_of(
+            m.TrialParamModel, "param_id", "param_name", "param_value", "distribution_json"
+        ),
+        full_values=_rows_of(v, "objective", "value", "value_type"),
+        full_user=_rows_of(m.TrialUserAttributeModel, "key", "value_json"),
+        full_system=_rows_of(system, "key", "value_json"),
+        full_iv=_rows_of(
+            m.TrialIntermediateValueModel, "step", "intermediate_value", "intermediate_value_type"
+        ),
         beat=sa.update(beats)
         .where(beats.trial_id == p("tid"))
         .values(heartbeat=sa.func.current_timestamp()),
         first_beat=sa.insert(beats).values(
             trial_id=p("p_tid"), heartbeat=sa.func.current_timestamp()
         ),
+    )
+
+
+def _rows_of(model: Any, *columns: str) -> Any:
+    """``SELECT trial_id, <columns> FROM <model's table> WHERE trial_id IN :ids``,
+    in primary-key order."""
+    import sqlalchemy as sa
+
+    table = model.__table__
+    return (
+        sa.select(table.c.trial_id, *(table.c[c] for c in columns))
+        .where(table.c.trial_id.in_(sa.bindparam("ids", expanding=True)))
+        .order_by(*table.primary_key.columns)
     )
 
 

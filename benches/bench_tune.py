@@ -332,7 +332,7 @@ def rows_for(quick: bool, repeats: int) -> list[dict]:
 def run(quick: bool) -> tuple[str, list[dict]]:
     return (
         "Tuning: aco_ld trials per minute (C=50, K=20) with 1 and 2 workers, overhead",
-        rows_for(quick, repeats=1 if quick else 2),
+        rows_for(quick, repeats=1 if quick else 3),
     )
 
 

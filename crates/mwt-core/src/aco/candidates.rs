@@ -24,7 +24,7 @@ use crate::aco::free_candidates::{self, passes_through_point};
 use crate::error::MwtResult;
 use crate::geometry::hull::triangulation_edge_count;
 use crate::geometry::points::{BBox, Edge, Point, PointSet};
-use crate::geometry::predicates::segments_conflict;
+use crate::geometry::predicates::edges_conflict;
 use crate::index::neighbour_grid::NeighbourGrid;
 use crate::triangulation::delaunay::delaunay;
 use crate::triangulation::incidence::Incidence;
@@ -446,12 +446,7 @@ fn conflicting_pairs(grid: &NeighbourGrid, pts: &[Point], segs: &[Edge]) -> Vec<
         for (i, &s) in list.iter().enumerate() {
             for &t in &list[i + 1..] {
                 let (e, f) = (segs[s as usize], segs[t as usize]);
-                if segments_conflict(
-                    (e.a(), pts[e.a()]),
-                    (e.b(), pts[e.b()]),
-                    (f.a(), pts[f.a()]),
-                    (f.b(), pts[f.b()]),
-                ) {
+                if edges_conflict(pts, e, f) {
                     pairs.push((s.min(t), s.max(t)));
                 }
             }

@@ -4,7 +4,7 @@
 //! compatible with it, §IV). A pair is free iff it
 //!
 //! - is not an S_0 edge,
-//! - conflicts with no S_0 edge in the sense of [`segments_conflict`]
+//! - conflicts with no S_0 edge in the sense of [`segments_conflict`](crate::geometry::predicates::segments_conflict)
 //!   (proper crossing, an endpoint in the other's interior, collinear
 //!   overlap: the relation [`super::crossing::CrossingTable`] encodes), and
 //! - is usable: no third input point lies in its open segment.
@@ -27,7 +27,7 @@
 //! every test is the exact predicate), never the answer.
 
 use crate::geometry::points::{Edge, Point};
-use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+use crate::geometry::predicates::{edges_conflict, point_in_segment_interior};
 use crate::index::neighbour_grid::NeighbourGrid;
 
 /// Segments listed per cell of a [`NeighbourGrid`] (compressed rows).
@@ -91,12 +91,7 @@ pub fn free_pairs(pts: &[Point], start: &[Edge]) -> Vec<Edge> {
     let conflicts_start = |e: Edge, list: &[u32]| {
         list.iter().any(|&s| {
             let f = start[s as usize];
-            segments_conflict(
-                (e.a(), pts[e.a()]),
-                (e.b(), pts[e.b()]),
-                (f.a(), pts[f.a()]),
-                (f.b(), pts[f.b()]),
-            )
+            edges_conflict(pts, e, f)
         })
     };
     let mut free = Vec::new();
@@ -164,12 +159,7 @@ pub fn conflicting_pairs(pts: &[Point], segs: &[Edge]) -> Vec<(u32, u32)> {
             }
             if by0 <= y1 && y0 <= by1 {
                 let (e, f) = (segs[s as usize], segs[t as usize]);
-                if segments_conflict(
-                    (e.a(), pts[e.a()]),
-                    (e.b(), pts[e.b()]),
-                    (f.a(), pts[f.a()]),
-                    (f.b(), pts[f.b()]),
-                ) {
+                if edges_conflict(pts, e, f) {
                     pairs.push((s.min(t), s.max(t)));
                 }
             }

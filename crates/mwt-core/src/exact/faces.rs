@@ -371,7 +371,7 @@ mod tests {
     use crate::exact::polygon_dp::triangulate_walk;
     use crate::geometry::hull::convex_hull;
     use crate::geometry::points::PointSet;
-    use crate::geometry::predicates::{point_in_segment_interior, segments_conflict};
+    use crate::geometry::predicates::{edges_conflict, point_in_segment_interior};
     use crate::geometry::weight::Weight;
     use crate::test_support::{lattice, uniform};
     use crate::triangulation::delaunay::delaunay;
@@ -400,14 +400,7 @@ mod tests {
         certain.sort_unstable();
         certain.dedup();
         let n = pts.len() as u32;
-        let conflict = |e: Edge, f: Edge| {
-            segments_conflict(
-                (e.a(), pts[e.a()]),
-                (e.b(), pts[e.b()]),
-                (f.a(), pts[f.a()]),
-                (f.b(), pts[f.b()]),
-            )
-        };
+        let conflict = |e: Edge, f: Edge| edges_conflict(pts, e, f);
         let optional = (0..n)
             .flat_map(|a| (a + 1..n).map(move |b| Edge(a, b)))
             .filter(|e| certain.binary_search(e).is_err())

@@ -386,21 +386,20 @@ def test_the_worker_cache_records_heartbeats_that_optunas_stale_check_reads(tmp_
     assert storage.heartbeat_recorded(trial._trial_id)  # the ask recorded its first beat
     assert storage._get_stale_trial_ids(study._study_id) == []
     beats = models.TrialHeartbeatModel
-    with backend.engine.begin() as conn:  # the worker died right after its ask
-        conn.execute(
-            sqlalchemy.update(beats).values(
-                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+
+    def silent_for_a_minute() -> None:
+        with backend.engine.begin() as conn:
+            conn.execute(
+                sqlalchemy.update(beats).values(
+                    heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
+                )
             )
-        )
+
+    silent_for_a_minute()  # the worker died right after its ask
     assert storage._get_stale_trial_ids(study._study_id) == [trial._trial_id]
     storage.record_heartbeat(trial._trial_id)  # a beat updates the row
     assert storage._get_stale_trial_ids(study._study_id) == []
-    with backend.engine.begin() as conn:  # the worker fell silent a minute ago
-        conn.execute(
-            sqlalchemy.update(beats).values(
-                heartbeat=sqlalchemy.text("datetime('now', '-60 seconds')")
-            )
-        )
+    silent_for_a_minute()  # the worker fell silent a minute ago
     assert storage._get_stale_trial_ids(study._study_id) == [trial._trial_id]
     storage.record_heartbeat(trial._trial_id)  # a later beat updates it
     assert storage._get_stale_trial_ids(study._study_id) == []

@@ -150,24 +150,14 @@ def _journal_write(
         }
         for name, value, dist in params
     ]
-    logs += [
-        {
-            "op_code": JournalOperation.SET_TRIAL_USER_ATTR,
-            "worker_id": worker,
-            "trial_id": trial_id,
-            "user_attr": {k: v},
-        }
-        for k, v in attrs.items()
-    ]
-    logs += [
-        {
-            "op_code": JournalOperation.SET_TRIAL_SYSTEM_ATTR,
-            "worker_id": worker,
-            "trial_id": trial_id,
-            "system_attr": {k: v},
-        }
-        for k, v in system.items()
-    ]
+    for op, field, values in (
+        (JournalOperation.SET_TRIAL_USER_ATTR, "user_attr", attrs),
+        (JournalOperation.SET_TRIAL_SYSTEM_ATTR, "system_attr", system),
+    ):
+        logs += [
+            {"op_code": op, "worker_id": worker, "trial_id": trial_id, field: {k: v}}
+            for k, v in values.items()
+        ]
     if not logs:
         return
     with storage._thread_lock:

@@ -479,21 +479,7 @@ class WorkerCachedStorage(_CachedStorage):
         ``get_all_trials(deepcopy=False)`` handed out keep what they were."""
         if trial_id not in self._own:
             return
-        t = self._cached(trial_id)
-        copied = FrozenTrial(
-            number=t.number,
-            state=t.state,
-            value=None,
-            values=t.values,
-            datetime_start=t.datetime_start,
-            datetime_complete=t.datetime_complete,
-            params=dict(t.params),
-            distributions=dict(t.distributions),
-            user_attrs=dict(t.user_attrs),
-            system_attrs=dict(t.system_attrs),
-            intermediate_values=dict(t.intermediate_values),
-            trial_id=t._trial_id,
-        )
+        copied = _copied(self._cached(trial_id))
         change(copied)
         study_id, number = self._trial_id_to_study_id_and_number[trial_id]
         self._studies[study_id].trials[number] = copied
